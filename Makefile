@@ -2,7 +2,7 @@
 #
 #   make setup      build .venv from environment.txt (once; a stamp makes a second run a no-op)
 #   make figures    regenerate every figure through papermill (incremental, safe under -j2)
-#   make test       unit tests of varp + nbval over the notebooks
+#   make test       unit tests and doctests of varp, then nbval over the notebooks
 #   make notebooks  re-execute the committed notebooks in place (refreshes the outputs nbval checks)
 #   make lab        open JupyterLab on the notebooks
 #   make clean      remove what the build made (build/, caches; not .venv: see distclean)
@@ -43,34 +43,31 @@ $(STAMP): environment.txt
 # so editing one row reruns only that row's figure. Each figure is one papermill run writing into
 # build/staging/<id>/; the PNG is moved into figures/ only when the whole run (claims included)
 # succeeded, so a failed or interrupted run leaves the committed figure as it was.
-COMMON_SRC := varp/__init__.py varp/_checks.py varp/potentials.py varp/tables.py varp/io.py \
-              varp/claims.py varp/metrics.py varp/experiments.py
-KELLY_SRC := $(COMMON_SRC) varp/kelly.py varp/kelly_analysis.py varp/kelly_report.py varp/plots.py \
-             data/kelly_claims.csv data/metric_settings.csv
+# Each notebook depends on the shared core (varp/*.py) and on every module of the parts it uses, so
+# these lists follow the package's folders and cannot drift from the imports.
+CORE_SRC := $(wildcard varp/*.py) data/metric_settings.csv
+KELLY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py) data/kelly_claims.csv
 KELLY_NB := notebooks/03_kelly_experiments.ipynb
 KELLY_IDS := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {print $$1}' data/kelly_experiments.csv)
 KELLY_FIGS := $(KELLY_IDS:%=figures/%.png)
 
 # The swarm notebook makes all its figures in one run (its rows are one study, not one figure each).
-SWARM_SRC := $(COMMON_SRC) varp/swarm.py varp/swarm_plots.py data/swarm_claims.csv data/metric_settings.csv
+SWARM_SRC := $(CORE_SRC) $(wildcard varp/swarm/*.py) data/swarm_claims.csv
 SWARM_NB := notebooks/01_levine_swarm.ipynb
 SWARM_FIGS := $(addprefix figures/swarm_,mill_snapshots.png mill_order_parameters.png \
   regimes_mill_snapshots.png regimes_flock_snapshots.png regimes_collapse_snapshots.png \
   regimes_order_parameters.png regime_grid_C_l.png collapse_size_vs_N.png)
 
-SPHERE_SRC := $(COMMON_SRC) varp/manifolds.py varp/mvarp.py varp/sphere_metrics.py \
-              varp/sphere_analysis.py varp/sphere_report.py varp/sphere_plots.py \
-              data/sphere_claims.csv data/metric_settings.csv
+SPHERE_SRC := $(CORE_SRC) $(wildcard varp/manifolds/*.py varp/mvarp/*.py) data/sphere_claims.csv
 SPHERE_NB := notebooks/04_sphere_mvarp.ipynb
 SPHERE_PANELS := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {print $$1}' data/sphere_experiments.csv)
 SPHERE_IDS := $(sort $(shell echo $(SPHERE_PANELS) | tr ' ' '\n' | sed 's/\([0-9]\)[a-z]$$/\1/'))
 SPHERE_FIGS := $(SPHERE_IDS:%=figures/%.png)
 
 # Notebook 05 (integrators) and 06 (maps) each make their figures in one run.
-STUDY_SRC := $(COMMON_SRC) varp/sweep.py varp/kelly.py varp/manifolds.py varp/mvarp.py \
-             data/kelly_experiments.csv data/sphere_experiments.csv data/metric_settings.csv
-NUMERICS_SRC := $(STUDY_SRC) varp/numerics.py varp/kelly_analysis.py varp/sphere_metrics.py \
-                varp/sphere_analysis.py data/kelly_claims.csv data/sphere_claims.csv
+STUDY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp/*.py varp/studies/*.py) \
+             data/kelly_experiments.csv data/sphere_experiments.csv
+NUMERICS_SRC := $(STUDY_SRC) data/kelly_claims.csv data/sphere_claims.csv
 NUMERICS_NB := notebooks/05_numerical_study.ipynb
 NUMERICS_FIGS := figures/numerics_convergence.png figures/numerics_loop_radius.png
 MAPS_SRC := $(STUDY_SRC) data/maps.csv
@@ -80,8 +77,8 @@ MAPS_FIGS := $(addprefix figures/maps_,basin_fig08.png basin_fig09.png sphere_al
 FIGURES := $(KELLY_FIGS) $(SWARM_FIGS) $(SPHERE_FIGS) $(NUMERICS_FIGS) $(MAPS_FIGS)
 figures: $(FIGURES)
 
-build/params/kelly/.split: data/kelly_experiments.csv varp/experiments.py varp/tables.py | $(STAMP)
-	$(PY) -m varp.experiments split $< $(@D)
+build/params/kelly/.split: data/kelly_experiments.csv $(CORE_SRC) varp/kelly/setups.py | $(STAMP)
+	$(PY) -m varp split $< $(@D)
 	@touch $@
 $(KELLY_IDS:%=build/params/kelly/%.json): build/params/kelly/.split ;
 
@@ -100,8 +97,8 @@ $(KELLY_FIGS): figures/%.png: build/params/kelly/%.json $(KELLY_NB) $(KELLY_SRC)
 	$(call run_figure,$*,$(KELLY_NB))
 
 # The sphere table has one row per panel (fig15a ... fig15d); a figure depends on its panels' rows.
-build/params/sphere/.split: data/sphere_experiments.csv varp/experiments.py varp/tables.py | $(STAMP)
-	$(PY) -m varp.experiments split $< $(@D)
+build/params/sphere/.split: data/sphere_experiments.csv $(CORE_SRC) varp/mvarp/setups.py | $(STAMP)
+	$(PY) -m varp split $< $(@D)
 	@touch $@
 $(SPHERE_PANELS:%=build/params/sphere/%.json): build/params/sphere/.split ;
 
@@ -135,7 +132,8 @@ $(MAPS_FIGS) &: $(MAPS_NB) $(MAPS_SRC) | $(STAMP)
 
 # ---------------------------------------------------------------- tests
 test: $(STAMP)
-	$(PY) -m pytest -p no:cacheprovider -q tests --nbval --nbval-current-env --nbval-cell-timeout=900 notebooks
+	$(PY) -m pytest -p no:cacheprovider -q tests --doctest-modules varp \
+	  --nbval --nbval-current-env --nbval-cell-timeout=900 notebooks
 
 # ---------------------------------------------------------------- notebooks (developers)
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))

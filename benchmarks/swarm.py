@@ -1,4 +1,4 @@
-"""Speed of the Levine swarm (varp/swarm.py): steps/s and pair interactions/s at N = 200 and N = 1000.
+"""Speed of the Levine swarm (varp.swarm): steps/s and pair interactions/s at N = 200 and N = 1000.
 
     .venv/bin/python benchmarks/swarm.py            # numba kernel, plus numpy and pure-Python kernels
     .venv/bin/python benchmarks/swarm.py --quick    # the numba kernel only
@@ -23,6 +23,7 @@ import numpy as np
 
 from varp import swarm
 from varp.potentials import profile_slope
+from varp.swarm import compiled, model
 
 POTENTIAL = {k: swarm.LEVINE[k] for k in ("Ca", "la", "Cr", "lr")}
 SIZES = (200, 1000)
@@ -63,8 +64,8 @@ def bench_forces(kernel, N: int, repeats: int, calls: int):
     if kernel == "numpy":
         run = lambda: [numpy_forces(x0, **POTENTIAL) for _ in range(calls)]  # noqa: E731
     else:  # the numba kernel's own Python source, as NUMBA_DISABLE_JIT=1 would run it
-        py_forces = swarm._potential_forces.py_func
-        terms = swarm.slope_terms(**POTENTIAL)
+        py_forces = compiled._potential_forces.py_func
+        terms = model.slope_terms(**POTENTIAL)
         force = np.empty_like(x0)
         run = lambda: [py_forces(x0, *terms, force) for _ in range(calls)]  # noqa: E731
     return calls / median_time(run, repeats)

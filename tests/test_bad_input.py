@@ -7,10 +7,10 @@ import math
 
 import pytest
 
-from varp import kelly
-from varp.experiments import kelly_setup
+from varp.kelly import model as kelly
+from varp.kelly.setups import kelly_setup
 from varp.potentials import Source
-from varp.kelly_report import KellyReport
+from varp.kelly.report import KellyReport
 
 T = Source((12.0, 12.0), Ca=4.0, la=5.0)
 O = Source((10.0, 8.0), Cr=3.0, lr=0.5)
@@ -128,13 +128,13 @@ def test_overrides_need_one_experiment():
 
 
 def test_overridden_runs_cannot_write_the_committed_figures():
-    from varp.kelly_report import FIGURES
+    from varp.paths import FIGURES
     with pytest.raises(ValueError, match=r"must not write into the committed figures/ folder"):
         KellyReport("fig03", {"alpha": 0.5}, figures_dir=FIGURES)
 
 
 def _table_with(tmp_path, old, new):
-    from varp.experiments import KELLY_TABLE
+    from varp.kelly.setups import KELLY_TABLE
     text = KELLY_TABLE.read_text()
     assert old in text
     path = tmp_path / "kelly_experiments.csv"
@@ -164,8 +164,8 @@ def test_a_value_without_provenance_is_refused(tmp_path):
 
 
 # ---- the sphere's table and its set-ups (Figures 15-20) -------------------------------------------
-from varp.experiments import sphere_setup  # noqa: E402
-from varp.sphere_report import SphereReport  # noqa: E402
+from varp.mvarp.report import SphereReport  # noqa: E402
+from varp.mvarp.setups import sphere_setup  # noqa: E402
 
 
 @pytest.mark.parametrize("overrides, match", [
@@ -314,7 +314,7 @@ def test_spaces_refuse_bad_dimensions(n):
 
 # ---- mvarp.simulate -----------------------------------------------------------------------------------
 from varp.manifolds import aimed_velocity, latlon_to_point  # noqa: E402
-from varp.mvarp import simulate as mvarp_simulate  # noqa: E402
+from varp.mvarp.model import simulate as mvarp_simulate  # noqa: E402
 
 R2 = Euclidean(2)
 X0_S2 = latlon_to_point(0, 0)

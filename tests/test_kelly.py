@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from varp import kelly
+from varp.kelly import model as kelly
 from varp.potentials import Source, gradient
 
 SOURCES = [Source((12.0, 12.0), Ca=4.0, la=5.0), Source((10.0, 8.0), Cr=3.0, lr=0.5)]

@@ -7,7 +7,7 @@ import pytest
 
 from varp import potentials
 from varp.manifolds import Euclidean, Sphere, aimed_velocity, latlon_to_point
-from varp.mvarp import ControlField, control_field, potential, simulate
+from varp.mvarp.model import ControlField, control_field, potential, simulate
 from varp.potentials import Source
 
 S2 = Sphere(2)

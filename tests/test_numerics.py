@@ -7,8 +7,10 @@ import numpy as np
 import pytest
 
 from varp import claims as C
-from varp import numerics as N
-from varp.experiments import DATA, kelly_setup, sphere_rows
+from varp.kelly.setups import kelly_setup
+from varp.mvarp.setups import sphere_rows
+from varp.paths import DATA
+from varp.studies import integrators as N
 
 
 def test_observed_order_is_the_log_log_slope():

@@ -10,7 +10,7 @@ import numpy as np
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from varp import kelly
+from varp.kelly import model as kelly
 from varp.manifolds import Sphere
 from varp.potentials import Source, gradient
 

@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 from varp.manifolds import Euclidean, Sphere, latlon_to_point
-from varp.sphere_metrics import (barrier_crossings, capture_step, closest_approach, coverage, distance_to,
+from varp.mvarp.metrics import (barrier_crossings, capture_step, closest_approach, coverage, distance_to,
                                  first_arrival, fraction_near, geodesic_offset, orbit_radius, path_length,
                                  positions, signed_turning, total_turning, velocities, visits, winding)
 

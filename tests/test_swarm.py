@@ -1,4 +1,4 @@
-"""Tests of the Levine swarm (varp/swarm.py, eqs 1-2)."""
+"""Tests of the Levine swarm (varp.swarm, eqs 1-2)."""
 
 import math
 import os
@@ -11,12 +11,15 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from matplotlib.figure import Figure
 
 from varp import swarm
 from varp.potentials import Source, gradient, profile_slope
+from varp.swarm import compiled, figures, metrics, model, report, setups
 
 POT = dict(Ca=0.5, la=2.0, Cr=1.0, lr=0.5)  # Levine's potential: C = 2, l = 0.25
 REPO = Path(__file__).resolve().parents[1]
+LIMITS = setups.regime_limits()  # the regime limits of data/metric_settings.csv
 
 
 def cloud(N=12, seed=3, box=4.0):
@@ -90,7 +93,7 @@ def test_zero_magnitude_term_is_left_out_even_with_zero_length():
     x, _ = cloud(6)
     only_attraction = swarm.potential_forces(x, Ca=0.5, la=2.0, Cr=0.0, lr=0.0)
     np.testing.assert_allclose(only_attraction, swarm.potential_forces(x, Ca=0.5, la=2.0, Cr=0.0, lr=1.0))
-    assert swarm.slope_terms(0.5, 2.0, 0.0, 0.0) == (0.25, 2.0, 0.0, 1.0)
+    assert model.slope_terms(0.5, 2.0, 0.0, 0.0) == (0.25, 2.0, 0.0, 1.0)
 
 
 # --- the integrator (eq 1) -------------------------------------------------------------------------
@@ -130,9 +133,10 @@ def test_numba_and_disable_jit_give_the_same_numbers(tmp_path):
     script = textwrap.dedent("""
         import sys, numpy as np
         from varp import swarm
+        from varp.swarm import compiled
         x0, v0 = swarm.random_initial_conditions(9, seed=4, box=3.0)
         run = swarm.simulate(x0, v0, 40, 0.05, alpha=1.0, beta=0.5, Ca=0.5, la=2.0, Cr=1.0, lr=0.5)
-        np.savez(sys.argv[1], x=run.x, v=run.v, jit=swarm._integrate.__class__.__name__)
+        np.savez(sys.argv[1], x=run.x, v=run.v, jit=compiled._integrate.__class__.__name__)
     """)
     out = tmp_path / "nojit.npz"
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
@@ -141,7 +145,7 @@ def test_numba_and_disable_jit_give_the_same_numbers(tmp_path):
     assert str(plain["jit"]) == "function"  # really the Python function, not a compiled dispatcher
     x0, v0 = swarm.random_initial_conditions(9, seed=4, box=3.0)
     run = swarm.simulate(x0, v0, 40, 0.05, alpha=1.0, beta=0.5, **POT)
-    assert swarm._integrate.__class__.__name__ != "function"
+    assert compiled._integrate.__class__.__name__ != "function"
     np.testing.assert_allclose(run.x, plain["x"], rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(run.v, plain["v"], rtol=1e-12, atol=1e-12)
 
@@ -162,7 +166,7 @@ def test_P_and_M_invariant_under_rotation_and_translation(theta, dx, dy, seed):
     assert math.isclose(float(swarm.polarisation(v2)), float(swarm.polarisation(v)), abs_tol=1e-12)
     assert math.isclose(float(swarm.angular_momentum(x2, v2)), float(swarm.angular_momentum(x, v)),
                         abs_tol=1e-9)
-    assert math.isclose(float(swarm.radius_of_gyration(x2)), float(swarm.radius_of_gyration(x)),
+    assert math.isclose(float(metrics.radius_of_gyration(x2)), float(metrics.radius_of_gyration(x)),
                         rel_tol=1e-9)
 
 
@@ -183,9 +187,9 @@ def test_order_parameters_of_a_flock_and_a_mill():
 
 def test_nearest_neighbour_and_groups():
     x = [[0.0, 0.0], [1.0, 0.0], [10.0, 0.0], [10.0, 2.0]]
-    assert swarm.nearest_neighbour_distance(x) == pytest.approx(1.5)
-    assert swarm.largest_group_fraction(x, 1.5) == 0.5
-    assert swarm.largest_group_fraction(x, 20.0) == 1.0
+    assert metrics.nearest_neighbour_distance(x) == pytest.approx(1.5)
+    assert metrics.largest_group_fraction(x, 1.5) == 0.5
+    assert metrics.largest_group_fraction(x, 20.0) == 1.0
 
 
 # --- regimes ---------------------------------------------------------------------------------------
@@ -195,29 +199,29 @@ def test_ratios_h_stability_and_classification():
     assert not swarm.h_stable(2.0, 0.25) and swarm.h_stable(4.0, 0.6)
     with pytest.raises(ValueError, match="l = 1.5"):
         swarm.h_stable(1.0, 1.5)
-    assert swarm.classify(0.95, 0.0, 0.5, 1.0) == "flock"
-    assert swarm.classify(0.02, 0.8, 0.4, 1.0) == "mill"
-    assert swarm.classify(0.02, 0.8, 0.05, 1.0) == "collapse"  # a spinning pile is a collapse
-    assert swarm.classify(0.95, 0.0, 5.0, 0.1) == "dispersed"
-    assert swarm.classify(0.02, 0.1, 0.3, 1.0) == "clump"
+    assert metrics.classify(0.95, 0.0, 0.5, 1.0, LIMITS) == "flock"
+    assert metrics.classify(0.02, 0.8, 0.4, 1.0, LIMITS) == "mill"
+    assert metrics.classify(0.02, 0.8, 0.05, 1.0, LIMITS) == "collapse"  # a spinning pile is a collapse
+    assert metrics.classify(0.95, 0.0, 5.0, 0.1, LIMITS) == "dispersed"
+    assert metrics.classify(0.02, 0.1, 0.3, 1.0, LIMITS) == "clump"
 
 
 def test_experiment_table_loads_and_every_row_runs_briefly():
-    exps = swarm.load_experiments(REPO / "data" / "swarm_experiments.csv")
+    exps = setups.load_experiments(REPO / "data" / "swarm_experiments.csv")
     assert {"mill", "regime_flock", "regime_collapse", "regime_grid", "collapse_scaling"} <= set(exps)
     mill = exps["mill"]
     levine = (mill["alpha"], mill["beta"], mill["Ca"], mill["la"], mill["C"], mill["l"])
     assert levine == (1, 0.5, 0.5, 2, 2, 0.25)
     assert mill["N"] >= 200
-    run = swarm.run_experiment(mill, N=20, steps=20)
+    run = report.run_experiment(mill, N=20, steps=20)
     assert run.x.shape[1] == 20 and run.params["Cr"] == 1.0 and run.params["lr"] == 0.5
-    grid = swarm.regime_grid(exps["regime_grid"], C_values=[0.5, 8.0], l_values=[0.4], N=12, steps=10)
+    grid = report.regime_grid(exps["regime_grid"], LIMITS, C_values=[0.5, 8.0], l_values=[0.4], N=12, steps=10)
     assert list(grid.columns[:4]) == ["C", "l", "C_l2", "h_stable"] and len(grid) == 2
-    assert set(grid["regime"]) <= set(swarm.REGIMES)
-    sizes = swarm.size_scaling(exps["collapse_scaling"], N_values=[10, 20], steps=10, workers=1)
+    assert set(grid["regime"]) <= set(metrics.REGIMES)
+    sizes = report.size_scaling(exps["collapse_scaling"], LIMITS, N_values=[10, 20], steps=10, workers=1)
     assert list(sizes["N"]) == [10, 20]
     with pytest.raises(ValueError, match="several"):
-        swarm.run_experiment(exps["regime_grid"])
+        report.run_experiment(exps["regime_grid"])
 
 
 def test_malformed_table_names_file_row_and_column(tmp_path):
@@ -228,21 +232,17 @@ def test_malformed_table_names_file_row_and_column(tmp_path):
     row[header.index("h")] = "fast"
     path.write_text("\n".join([text[0], ",".join(row)]) + "\n")
     with pytest.raises(ValueError, match=r"bad.csv, row 2 \(experiment mill\), column 'h': 'fast' is not a number"):
-        swarm.load_experiments(path)
+        setups.load_experiments(path)
 
 
 def test_plots_return_figures():
-    from matplotlib.figure import Figure
-
-    from varp import swarm_plots
-
     x0, v0 = swarm.random_initial_conditions(15, seed=2, drift=(1.0, 0.0))
     run = swarm.simulate(x0, v0, 20, 0.05, record_every=5, alpha=1.0, beta=0.5, **POT)
-    exps = swarm.load_experiments(REPO / "data" / "swarm_experiments.csv")
-    grid = swarm.regime_grid(exps["regime_grid"], C_values=[0.5, 2.0], l_values=[0.25, 0.4], N=10, steps=5)
-    sizes = swarm.size_scaling(exps["collapse_scaling"], N_values=[10, 20], steps=5)
-    figures = [swarm_plots.snapshots(run), swarm_plots.snapshots(run, times=[0.0, 1.0]),
-               swarm_plots.order_parameters({"a": run, "b": run}), swarm_plots.regime_grid(grid),
-               swarm_plots.size_scaling(sizes)]
-    assert all(isinstance(fig, Figure) for fig in figures)
-    assert len(figures[1].axes) == 2
+    exps = setups.load_experiments(REPO / "data" / "swarm_experiments.csv")
+    grid = report.regime_grid(exps["regime_grid"], LIMITS, C_values=[0.5, 2.0], l_values=[0.25, 0.4], N=10, steps=5)
+    sizes = report.size_scaling(exps["collapse_scaling"], LIMITS, N_values=[10, 20], steps=5)
+    figs = [figures.snapshots(run), figures.snapshots(run, times=[0.0, 1.0]),
+               figures.order_parameters({"a": run, "b": run}), figures.regime_grid(grid),
+               figures.size_scaling(sizes)]
+    assert all(isinstance(fig, Figure) for fig in figs)
+    assert len(figs[1].axes) == 2

@@ -3,9 +3,9 @@
 import pytest
 
 from varp.claims import evaluate, read_claims
-from varp.experiments import KELLY_SCHEMA, KELLY_TABLE, kelly_rows, kelly_setup, split_rows
-from varp.kelly_report import KELLY_CLAIMS
-from varp.tables import read_table
+from varp.kelly.report import KELLY_CLAIMS
+from varp.kelly.setups import KELLY_SCHEMA, KELLY_TABLE, kelly_rows, kelly_setup
+from varp.tables import read_table, split_rows
 
 
 def test_every_row_loads_and_builds_a_setup():
@@ -69,8 +69,8 @@ def test_evaluate_compares_with_a_reference_and_fails_on_nan():
 
 
 # ---- the sphere table (Figures 15-20) --------------------------------------------------------
-from varp.experiments import SPHERE_SCHEMA, figure_of, sphere_rows, sphere_setup  # noqa: E402
-from varp.sphere_report import SPHERE_CLAIMS  # noqa: E402
+from varp.mvarp.report import SPHERE_CLAIMS  # noqa: E402
+from varp.mvarp.setups import SPHERE_SCHEMA, figure_of, sphere_rows, sphere_setup  # noqa: E402
 
 
 def test_every_sphere_panel_builds_a_setup_on_the_sphere():

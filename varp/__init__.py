@@ -1,16 +1,47 @@
 """varp: the models of Bigelli, Polenta & Fiori, *Virtual Attractive-Repulsive Potentials Control
 Theory: A Review and an Extension to Riemannian Manifolds*, Symmetry 14(2), 257 (2022).
 
-Modules, one per object of the paper:
-    potentials   the exponential attraction-repulsion profile (eqs 2, 4, 40) and `Source`
-    swarm        the Levine-Rappel-Cohen swarm (eqs 1-2)
-    kelly        the Kelly robot and its VARP fan-thrust law (eqs 5-32)
-    manifolds    spaces answering exp, log, dist, transport, project: `Sphere` (eq 53), `Euclidean`
-    mvarp        the M-VARP control field (eq 42) and forward Euler on a manifold (eq 52)
-and around them: `experiments` and `tables` (the data/ tables), `claims` (claims as verdicts),
-`metrics`, `kelly_analysis`, `sphere_metrics`, `sphere_analysis` (from runs to metrics),
-`plots`, `swarm_plots`, `sphere_plots` (figures), `kelly_report`, `sphere_report` (what the
-notebooks call), `io` (atomic, byte-stable output).
+The package has one folder per part of the paper, each with the same rooms:
+
+    model.py     the reference implementation, written like the equations
+    compiled.py  its numba twin, for batches and long runs (calling the model's own functions where
+                 numba can compile them, pinned to the model by tests where it cannot)
+    setups.py    the part's data/ table -> ready-to-run set-ups
+    metrics.py   the numbers its claims use
+    figures.py   one function per figure kind, returning a matplotlib Figure
+    report.py    what its notebook calls
+
+    swarm/       section 2.1, eqs 1-2: the Levine-Rappel-Cohen swarm (notebook 01)
+    kelly/       section 3, eqs 3-32: the Kelly robot and its fan-thrust law (notebooks 02-03)
+    manifolds/   section 4.1: the manifold protocol, `Sphere(n)` (eq 53), `Euclidean(n)`
+    mvarp/       sections 4.2-4.4, eqs 36-53: M-VARP and the S^2 experiments (notebook 04)
+    studies/     beyond the paper: integrators (notebook 05), maps (notebook 06)
+
+and, shared by all of them:
+
+    potentials.py  the exponential attraction-repulsion profile of eqs 2, 4, 40, and `Source`
+    claims.py      the paper's claims as computed verdicts, and the report base class
+    tables.py      data/ tables with their provenance columns, and overrides
+    batch.py       where runs go: chunks, the process pool, threads, Dask, progress bars
+    io.py          atomic, byte-stable output of figures and tables
+    paths.py       where data/ and figures/ are
+    _checks.py     input checks that name the parameter and the bad value
+
+Equation index: where each equation of the paper that the code implements lives.
+
+    eq 1        varp.swarm.model.simulate
+    eq 2        varp.potentials.profile
+    eq 4        varp.potentials.potential
+    eq 5        varp.kelly.model.plant_rates
+    eq 7        varp.potentials.gradient
+    eq 20-21    varp.kelly.model.thrusts_from_gradient
+    eq 22-23    varp.kelly.model.fan_thrusts
+    eq 29-32    varp.kelly.model.simulate
+    eq 33       varp.manifolds.base.Manifold.log
+    eq 40       varp.mvarp.model.potential
+    eq 42       varp.mvarp.model.control_field
+    eq 52       varp.mvarp.model.simulate
+    eq 53       varp.manifolds.sphere.Sphere    (twins: varp.manifolds.compiled)
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

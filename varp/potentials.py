@@ -27,7 +27,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from ._checks import finite_real, finite_vector, nonnegative
+from ._checks import finite_array, finite_real, finite_vector, nonnegative
 
 
 @dataclass(frozen=True)
@@ -57,14 +57,10 @@ class Source:
     def __post_init__(self):
         pos = tuple(float(c) for c in finite_vector("Source.position", self.position))
         object.__setattr__(self, "position", pos)
-        for c_name, l_name in (("Ca", "la"), ("Cr", "lr")):
-            c = nonnegative(f"Source.{c_name}", getattr(self, c_name))
-            length = finite_real(f"Source.{l_name}", getattr(self, l_name))
-            if c != 0.0 and length <= 0.0:
-                raise ValueError(f"Source.{l_name} must be > 0 where Source.{c_name} = {c!r} "
-                                 f"is non-zero, got {length!r}")
-            object.__setattr__(self, c_name, c)
-            object.__setattr__(self, l_name, length)
+        checked = check_magnitudes(self.Ca, self.la, self.Cr, self.lr,
+                                   names=("Source.Ca", "Source.la", "Source.Cr", "Source.lr"))
+        for name, value in zip(("Ca", "la", "Cr", "lr"), checked):
+            object.__setattr__(self, name, value)
 
     @property
     def is_target(self) -> bool:
@@ -86,6 +82,63 @@ class Source:
         if self.Cr != 0.0:
             out.append((-self.Cr / self.lr, self.lr))
         return tuple(out)
+
+
+def check_magnitudes(Ca, la, Cr, lr, names=("Ca", "la", "Cr", "lr"), where: str = ""):
+    """Check the constants of the profile (eqs 2, 4, 40): C_a, C_r >= 0, and l_a, l_r > 0 wherever
+    their magnitude is non-zero (a term that is switched off may have any length; it is never used).
+
+    Takes numbers, or arrays of one value per run (a batch); returns them as floats, or float arrays.
+    `names` and the prefix `where` name the values in the error message.
+
+    >>> check_magnitudes(4.0, 5.0, 0.0, 0.0)
+    (4.0, 5.0, 0.0, 0.0)
+    """
+    if all(np.ndim(a) == 0 for a in (Ca, la, Cr, lr)):
+        Ca = nonnegative(where + names[0], Ca)
+        la = finite_real(where + names[1], la)
+        Cr = nonnegative(where + names[2], Cr)
+        lr = finite_real(where + names[3], lr)
+    else:
+        Ca, la, Cr, lr = (finite_array(where + n, a) for n, a in zip(names, (Ca, la, Cr, lr)))
+        for name, c in ((names[0], Ca), (names[2], Cr)):
+            if np.any(c < 0.0):
+                raise ValueError(f"{where}{name} must be >= 0, got {float(c[c < 0.0].ravel()[0])!r}")
+    for c_name, c, l_name, length in ((names[0], Ca, names[1], la), (names[2], Cr, names[3], lr)):
+        bad = (np.asarray(c) != 0.0) & (np.asarray(length) <= 0.0)
+        if np.any(bad):
+            c_bad = float(np.broadcast_to(c, bad.shape)[bad].ravel()[0])
+            l_bad = float(np.broadcast_to(length, bad.shape)[bad].ravel()[0])
+            raise ValueError(f"{where}{l_name} must be > 0 where {c_name} = {c_bad!r} is non-zero, "
+                             f"got {l_bad!r}")
+    return Ca, la, Cr, lr
+
+
+def slope_columns(Ca, la, Cr, lr, inverse: bool = False):
+    """The two exponentials of the slope dV/dd as (k_a, l_a, k_r, l_r), numbers or arrays:
+
+        dV/dd(d) = k_a e^{-d/l_a} + k_r e^{-d/l_r},   k_a = C_a/l_a,  k_r = -C_r/l_r      (eqs 7, 42)
+
+    the pairs of `Source.terms()` padded to exactly two, for compiled loops that need a fixed shape:
+    a term whose magnitude is 0 becomes (0, 1), which adds an exact 0 and never divides by its length.
+    With `inverse`, the lengths are returned as 1/l (0 for a term switched off). The values must have
+    passed `check_magnitudes`.
+
+    >>> [float(v) for v in slope_columns(0.5, 2.0, 1.0, 0.5)]
+    [0.25, 2.0, -2.0, 0.5]
+    >>> [float(v) for v in slope_columns(0.0, 0.0, 1.0, 0.5)]
+    [0.0, 1.0, -2.0, 0.5]
+    """
+    Ca, la, Cr, lr = (np.asarray(a, dtype=float) for a in (Ca, la, Cr, lr))
+    on_a = Ca != 0.0
+    on_r = Cr != 0.0
+    la_safe = np.where(on_a, la, 1.0)
+    lr_safe = np.where(on_r, lr, 1.0)
+    k_a = np.where(on_a, Ca / la_safe, 0.0)
+    k_r = np.where(on_r, -Cr / lr_safe, 0.0)
+    if inverse:
+        return k_a, np.where(on_a, 1.0 / la_safe, 0.0), k_r, np.where(on_r, 1.0 / lr_safe, 0.0)
+    return k_a, la_safe, k_r, lr_safe
 
 
 def check_sources(sources: Iterable[Source], dim: int | None = None, name: str = "sources") -> tuple:

@@ -11,13 +11,19 @@ and the column.
 
 Column kinds: ``str``, ``float``, ``int``, and ``floats`` (space-separated numbers, for lists such
 as several obstacles' positions; an empty cell is an empty list).
+
+`split_rows` writes one JSON file per row, which `make figures` uses to rerun only the rows that
+changed (`python -m varp split TABLE OUT_DIR`).
 """
 
 from __future__ import annotations
 
 import csv
+import json
 import math
 from pathlib import Path
+
+from .io import write_text
 
 PROVENANCE = ("stated", "chosen", "why")
 
@@ -159,3 +165,32 @@ def read_settings(path, model: str) -> dict:
     if not out:
         raise ValueError(f"{path}: no settings for model {model!r}")
     return out
+
+
+def spread(values: tuple, n: int, name: str, where: str) -> tuple:
+    """One value per obstacle: `values` as given, or its single value repeated n times."""
+    if len(values) == n:
+        return values
+    if len(values) == 1:
+        return values * n
+    raise ValueError(f"{where}: {name} has {len(values)} values for {n} obstacles "
+                     "(give one value for all, or one each)")
+
+
+def split_rows(table: Path, out_dir: Path, schema: dict, descriptive: tuple = (),
+               id_column: str = "experiment") -> list[Path]:
+    """Write one JSON file per row into `out_dir`, rewriting a file only when its row changed.
+
+    `make figures` makes each figure depend on its row's file, so editing one row of a table reruns
+    only that figure.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for exp_id, row in read_table(table, schema, id_column, descriptive).items():
+        path = out_dir / f"{exp_id}.json"
+        text = json.dumps(row, sort_keys=True, indent=1) + "\n"
+        if not path.exists() or path.read_text() != text:
+            write_text(path, text)
+            written.append(path)
+    return written

@@ -1,8 +1,18 @@
-"""From a Kelly-robot run to the metrics that the paper's claims about Figures 2-14 need.
+"""From a Kelly-robot run to the numbers that the paper's claims about Figures 2-14 need.
 
-`metrics(run, setup, settings)` returns a flat dict {name: number}; `data/kelly_claims.csv` names
-which metric tests which claim. The settings (what counts as arrived, a collision radius, ...) come
-from `data/metric_settings.csv`, each with its reason.
+Plane trajectory measures (plain arrays in, a number out), so a claim such as "reaches the target,
+then keeps revolving round it" becomes `arrival_index` and `turns_about`:
+
+    distance_to, first_index, arrival_index, turns_about, unwrapped, value_range, wrap_drops,
+    wrap_rises, lateral_deviation, path_length, total_turning, coefficient_of_variation
+
+and `metrics(run, setup, settings)`, every metric of `data/kelly_claims.csv` from one run, as a flat
+dict {name: number}. The settings (what counts as arrived, a collision radius, ...) are the rows
+`kelly` of `data/metric_settings.csv`, each with its reason.
+
+>>> t = np.linspace(0.0, 1.0, 101)
+>>> round(turns_about(np.cos(2 * np.pi * 3 * t), np.sin(2 * np.pi * 3 * t), (0.0, 0.0)), 3)
+3.0
 """
 
 from __future__ import annotations
@@ -11,8 +21,79 @@ import math
 
 import numpy as np
 
-from . import metrics as M
-from .potentials import potential
+from ..potentials import potential
+
+
+def distance_to(x, y, point) -> np.ndarray:
+    """Euclidean distance from each (x, y) to `point`."""
+    return np.hypot(np.asarray(x) - point[0], np.asarray(y) - point[1])
+
+
+def first_index(mask) -> int | None:
+    """Index of the first True in `mask`, or None when there is none."""
+    mask = np.asarray(mask, dtype=bool)
+    return int(np.argmax(mask)) if mask.any() else None
+
+
+def arrival_index(d, radius: float) -> int | None:
+    """First step at which the distance `d` to the target is within `radius` (None: never)."""
+    return first_index(np.asarray(d) <= radius)
+
+
+def turns_about(x, y, point) -> float:
+    """Signed number of revolutions the path (x, y) makes round `point` (+ counter-clockwise)."""
+    phi = np.unwrap(np.arctan2(np.asarray(y) - point[1], np.asarray(x) - point[0]))
+    return float((phi[-1] - phi[0]) / (2.0 * math.pi)) if phi.size else 0.0
+
+
+def unwrapped(theta) -> np.ndarray:
+    """A heading wrapped to [0, 2 pi) made continuous again (steps are far below pi)."""
+    return np.unwrap(np.asarray(theta, dtype=float))
+
+
+def value_range(a) -> float:
+    """max - min of an array (0 for an empty one)."""
+    a = np.asarray(a, dtype=float)
+    return float(a.max() - a.min()) if a.size else 0.0
+
+
+def wrap_drops(theta_wrapped) -> int:
+    """How many times a heading plotted in [0, 2 pi) jumps from near 2 pi down to near 0."""
+    d = np.diff(np.asarray(theta_wrapped, dtype=float))
+    return int(np.count_nonzero(d < -math.pi))
+
+
+def wrap_rises(theta_wrapped) -> int:
+    """How many times it jumps from near 0 up to near 2 pi (a clockwise turn through 0)."""
+    d = np.diff(np.asarray(theta_wrapped, dtype=float))
+    return int(np.count_nonzero(d > math.pi))
+
+
+def lateral_deviation(x, y, a, b) -> np.ndarray:
+    """Signed distance of each (x, y) from the line through a and b (+ on the left of a -> b)."""
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    ab = b - a
+    n = np.hypot(*ab)
+    return (ab[0] * (np.asarray(y) - a[1]) - ab[1] * (np.asarray(x) - a[0])) / n
+
+
+def path_length(x, y) -> float:
+    """Length of the polyline (x, y)."""
+    return float(np.sum(np.hypot(np.diff(x), np.diff(y))))
+
+
+def total_turning(theta_unwrapped) -> float:
+    """Total absolute turning of a heading, in rad (sum of |d theta|)."""
+    return float(np.sum(np.abs(np.diff(theta_unwrapped))))
+
+
+def coefficient_of_variation(a) -> float:
+    """std / mean of a positive quantity (an orbit radius): 0 for a perfect circle."""
+    a = np.asarray(a, dtype=float)
+    m = a.mean()
+    return float(a.std() / m) if m > 0 else math.inf
+
 
 NAN = float("nan")
 
@@ -46,19 +127,19 @@ def metrics(run, setup, settings: dict) -> dict:
     FR = run["FR"].to_numpy()
     FL = run["FL"].to_numpy()
     theta_w = run["theta"].to_numpy()
-    theta = M.unwrapped(theta_w)
+    theta = unwrapped(theta_w)
     steer = FR - FL
     q = setup.target.position
-    dT = M.distance_to(x, y, q)
+    dT = distance_to(x, y, q)
     h = setup.h
 
     out = {}
     out["min_target_distance"] = float(dT.min())
-    ia = M.arrival_index(dT, settings["arrival_radius"])
+    ia = arrival_index(dT, settings["arrival_radius"])
     arrived = ia is not None
     out["arrival_time"] = float(t[ia]) if arrived else NAN
     before = slice(0, ia if arrived and ia > 0 else len(t))
-    out["heading_range_before_arrival_deg"] = math.degrees(M.value_range(theta[before]))
+    out["heading_range_before_arrival_deg"] = math.degrees(value_range(theta[before]))
     out["fan_mismatch_before_arrival"] = float(np.max(np.abs(steer[before])))
     out["peak_thrust_before_arrival"] = float(np.max(np.maximum(np.abs(FR[before]),
                                                                 np.abs(FL[before]))))
@@ -71,51 +152,51 @@ def metrics(run, setup, settings: dict) -> dict:
     if arrived:
         settle = ia + int(round(settings["settle_time"] / h))
         after = slice(min(settle, len(t) - 1), len(t))
-        out["turns_after_arrival"] = abs(M.turns_about(x[after], y[after], q))
+        out["turns_after_arrival"] = abs(turns_about(x[after], y[after], q))
         out["max_distance_after_arrival"] = float(dT[after].max())
         window = max(2, int(round(settings["orbit_window"] / h)))
         tail = dT[max(after.start, len(t) - window):]
         peak_after = float(np.max(np.maximum(np.abs(FR[ia:]), np.abs(FL[ia:]))))
         out["thrust_peak_ratio_before_after"] = out["peak_thrust_before_arrival"] / peak_after
         out["orbit_radius"] = float(tail.mean())
-        out["orbit_radius_cv"] = M.coefficient_of_variation(tail)
+        out["orbit_radius_cv"] = coefficient_of_variation(tail)
     else:
         for k in ("turns_after_arrival", "max_distance_after_arrival", "orbit_radius",
                   "orbit_radius_cv", "thrust_peak_ratio_before_after"):
             out[k] = NAN
 
     final = slice(len(t) - max(2, int(round(settings["final_window"] / h))), len(t))
-    out["thrust_spread_final"] = max(M.value_range(FR[final]), M.value_range(FL[final]))
+    out["thrust_spread_final"] = max(value_range(FR[final]), value_range(FL[final]))
     out["mean_thrust"] = float(np.mean(0.5 * (FR + FL)))
     out["peak_thrust"] = float(np.max(np.maximum(np.abs(FR), np.abs(FL))))
     out["min_thrust"] = float(min(FR.min(), FL.min()))
     out["peak_steering"] = float(np.max(np.abs(steer)))
     out["thrust_variation_rate"] = float((np.sum(np.abs(np.diff(FR))) + np.sum(np.abs(np.diff(FL))))
                                          / (2.0 * (t[-1] - t[0])))
-    length = M.path_length(x, y)
+    length = path_length(x, y)
     out["path_length"] = length
-    out["turning_per_metre"] = M.total_turning(theta) / length if length > 0 else NAN
-    out["max_lateral_deviation"] = float(np.max(np.abs(M.lateral_deviation(x, y, setup.start, q))))
+    out["turning_per_metre"] = total_turning(theta) / length if length > 0 else NAN
+    out["max_lateral_deviation"] = float(np.max(np.abs(lateral_deviation(x, y, setup.start, q))))
 
     # The bend: the first time the fans disagree by more than a set fraction of alpha.
-    ib = M.first_index(np.abs(steer) > settings["bend_fraction"] * setup.alpha)
+    ib = first_index(np.abs(steer) > settings["bend_fraction"] * setup.alpha)
     out["bend_onset_time"] = float(t[ib]) if ib is not None else NAN
     out["bend_direction"] = float(np.sign(steer[ib])) if ib is not None else NAN
     upto = slice(0, ib if ib else len(t))
-    out["heading_range_before_bend_deg"] = math.degrees(M.value_range(theta[upto]))
+    out["heading_range_before_bend_deg"] = math.degrees(value_range(theta[upto]))
 
     # The first turn of the heading: its sign (+1 counter-clockwise) and the wraps of theta.
-    it = M.first_index(np.abs(theta - theta[0]) > math.radians(settings["turn_detect_deg"]))
+    it = first_index(np.abs(theta - theta[0]) > math.radians(settings["turn_detect_deg"]))
     out["initial_turn_direction"] = float(np.sign(theta[it] - theta[0])) if it is not None else 0.0
-    out["wrap_drops_before_arrival"] = float(M.wrap_drops(theta_w[before]))
-    out["wrap_rises_before_arrival"] = float(M.wrap_rises(theta_w[before]))
+    out["wrap_drops_before_arrival"] = float(wrap_drops(theta_w[before]))
+    out["wrap_rises_before_arrival"] = float(wrap_rises(theta_w[before]))
 
     if setup.obstacles:
-        clear = [float(M.distance_to(x, y, o.position).min()) for o in setup.obstacles]
+        clear = [float(distance_to(x, y, o.position).min()) for o in setup.obstacles]
         out["min_obstacle_clearance"] = min(clear)
         first, last = setup.obstacles[0].position, setup.obstacles[-1].position
         if first != last:  # a row of obstacles: which side of its line does the run end on?
-            side = M.lateral_deviation(np.array([setup.start[0], x[-1]]),
+            side = lateral_deviation(np.array([setup.start[0], x[-1]]),
                                        np.array([setup.start[1], y[-1]]), first, last)
             out["ends_on_start_side"] = float(np.sign(side[0]) == np.sign(side[1]))
         else:
@@ -127,27 +208,3 @@ def metrics(run, setup, settings: dict) -> dict:
         for k in ("min_obstacle_clearance", "ends_on_start_side", "bulge_height", "bulge_area"):
             out[k] = NAN
     return out
-
-
-def barrier_robustness(setup, perturbations, settings: dict) -> list[dict]:
-    """Does the robot reach the target when the obstacles are moved a little?
-
-    Each perturbation (scale, dx, dy) scales the obstacles' offsets from their centroid by `scale`
-    (the spacing of a barrier) and then moves them all by (dx, dy) metres. Returns one row per
-    perturbation: how much a verdict such as 'trapped' or 'overcomes the barrier' depends on exactly
-    where the barrier stands.
-    """
-    from dataclasses import replace
-
-    P = np.array([o.position for o in setup.obstacles])
-    centre = P.mean(axis=0)
-    rows = []
-    for scale, dx, dy in perturbations:
-        Q = centre + (P - centre) * scale + np.array([dx, dy])
-        moved = replace(setup, obstacles=tuple(replace(o, position=(float(q[0]), float(q[1])))
-                                               for o, q in zip(setup.obstacles, Q)))
-        run = moved.simulate()
-        d = M.distance_to(run["x"].to_numpy(), run["y"].to_numpy(), moved.target.position)
-        rows.append({"spacing x": scale, "dx (m)": dx, "dy (m)": dy,
-                     "reaches target": M.arrival_index(d, settings["arrival_radius"]) is not None})
-    return rows

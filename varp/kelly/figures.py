@@ -10,8 +10,9 @@ import math
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.patches import Circle
 
-from .potentials import potential
+from ..potentials import potential
 
 TARGET_COLOUR = "tab:blue"
 OBSTACLE_COLOUR = "tab:red"
@@ -48,8 +49,6 @@ def plan_view(ax, run, setup, extent, V=None):
 
 
 def _circle(centre, radius):
-    from matplotlib.patches import Circle
-
     return Circle(centre, radius, fill=False, ls="--", lw=0.8, color=OBSTACLE_COLOUR)
 
 

@@ -4,10 +4,10 @@ The paper integrates both of its models by forward Euler at h = 0.01 (eqs 29-32 
 robot, eq 52 on S^2) and says so on purpose (sections 3.3 and 4.3). This module measures what that
 choice costs, against references that are not Euler:
 
-    Kelly robot   classical RK4 (`varp.kelly.simulate(method="rk4")`), checked against
+    Kelly robot   classical RK4 (`varp.kelly.model.simulate(method="rk4")`), checked against
                   `scipy.integrate.solve_ivp` (DOP853) at rtol = atol = 1e-12;
-    S^2           the geodesic Heun step (`varp.mvarp.simulate(method="heun")`, second order),
-                  its reference run at a tiny h by the compiled loop of `varp.sweep`.
+    S^2           the geodesic Heun step (`varp.mvarp.model.simulate(method="heun")`, second order),
+                  its reference run at a tiny h by the compiled loop of `varp.mvarp.compiled`.
 
     global_error         the error at the end of a run, against a reference final state
     kelly_convergence    global errors of Euler and RK4 over several step sizes, against solve_ivp
@@ -31,9 +31,22 @@ import math
 
 import numpy as np
 import pandas as pd
+from scipy.integrate import solve_ivp
 
-from . import claims as C
-from ._checks import positive
+from .. import batch
+from .. import claims as C
+from .._checks import positive
+from ..kelly import compiled as kelly_compiled
+from ..kelly import model as kelly_model
+from ..kelly.metrics import metrics as kelly_metrics
+from ..kelly.setups import kelly_rows, kelly_setup
+from ..manifolds import Sphere
+from ..mvarp import compiled as sphere_compiled
+from ..mvarp.metrics import metrics as sphere_metrics
+from ..mvarp.setups import sphere_rows, sphere_setup
+from ..paths import DATA, SETTINGS
+from ..potentials import planar_terms
+from ..tables import read_settings
 
 DEFAULT_RTOL = 1e-12
 
@@ -45,8 +58,6 @@ DEFAULT_RTOL = 1e-12
 def kelly_at(experiment: str, h: float, method: str = "euler", overrides: dict | None = None):
     """`kelly_setup(experiment, overrides)` with step h and `method` (t_final, the physical time,
     is the row's unless `overrides` change it)."""
-    from .experiments import kelly_setup
-
     return kelly_setup(experiment, {**(overrides or {}), "h": positive("h", h)}, method=method)
 
 
@@ -61,8 +72,6 @@ def sphere_steps(row: dict, h: float) -> int:
 
 def sphere_at(panel: str, h: float, method: str = "euler", duration: float | None = None):
     """`sphere_setup(panel)` with step h, `method`, and the same time steps x h (or `duration`)."""
-    from .experiments import sphere_rows, sphere_setup
-
     row = dict(sphere_rows()[panel]) if panel in sphere_rows() else None
     if row is None:
         return sphere_setup(panel)  # raises the table's "not in" error
@@ -78,21 +87,17 @@ def sphere_at(panel: str, h: float, method: str = "euler", duration: float | Non
 def kelly_ivp(setup, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_RTOL) -> np.ndarray:
     """The state (x, y, u, v, theta, Omega) at t_final by `solve_ivp` (DOP853, adaptive steps).
 
-    The right-hand side is `varp.kelly.derivatives`, the one that forward Euler and RK4 step with.
+    The right-hand side is `varp.kelly.model.derivatives`, the one that forward Euler and RK4 step with.
     """
-    from scipy.integrate import solve_ivp
-
-    from . import kelly as K
-
     rtol = positive("rtol", rtol)
     atol = positive("atol", atol)
-    terms = K.planar_terms(setup.sources)
+    terms = planar_terms(setup.sources)
 
     def rhs(t, y):
-        return K.derivatives(terms, setup.alpha, setup.robot, tuple(y))[0]
+        return kelly_model.derivatives(terms, setup.alpha, setup.robot, tuple(y))[0]
 
     y0 = (*setup.start, setup.u0, setup.v0, setup.theta0, setup.omega0)
-    sol = solve_ivp(rhs, (0.0, K.n_steps(setup.t_final, setup.h) * setup.h), y0, method="DOP853",
+    sol = solve_ivp(rhs, (0.0, kelly_model.n_steps(setup.t_final, setup.h) * setup.h), y0, method="DOP853",
                     rtol=rtol, atol=atol)
     if not sol.success:
         raise ValueError(f"solve_ivp failed on {setup.experiment}: {sol.message}")
@@ -102,22 +107,18 @@ def kelly_ivp(setup, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_RTOL) -> 
 def kelly_final(setup) -> np.ndarray:
     """The final state (x, y, u, v, theta wrapped, Omega) of a Kelly run of `setup`.
 
-    Run by `varp.sweep.kelly_trajectory`, which gives `varp.kelly.simulate`'s numbers bit for bit
-    (tests/test_sweep.py) 20-100 times faster.
+    Run by `varp.kelly.compiled.trajectory`, which gives `varp.kelly.simulate`'s numbers bit for bit
+    (tests/test_compiled.py) 20-100 times faster.
     """
-    from . import sweep
-
-    run = sweep.kelly_trajectory(setup)
+    run = kelly_compiled.trajectory(setup)
     return run.iloc[-1][["x", "y", "u", "v", "theta", "omega"]].to_numpy(dtype=float)
 
 
 def sphere_final(setup, compiled: bool = False) -> np.ndarray:
     """The final point x^N of an S^2 run: `setup.simulate()` (varp.mvarp), or the compiled loop of
-    `varp.sweep.sphere` (same scheme, for runs of 10^5-10^6 steps)."""
+    `varp.mvarp.compiled.batch` (same scheme, for runs of 10^5-10^6 steps)."""
     if compiled:
-        from . import sweep
-
-        out = sweep.sphere(setup, arrival_radius=0.0, capture_radius=0.0, stop_on=(), workers=1,
+        out = sphere_compiled.batch(setup, arrival_radius=0.0, capture_radius=0.0, stop_on=(), workers=1,
                            progress=False)
         return out.iloc[0][["x1", "x2", "x3"]].to_numpy(dtype=float)
     return setup.simulate().iloc[-1][["x1", "x2", "x3"]].to_numpy(dtype=float)
@@ -131,8 +132,7 @@ def global_error(model: str, final, reference) -> float:
     if model == "kelly":
         return float(math.hypot(final[0] - reference[0], final[1] - reference[1]))
     if model == "sphere":
-        a, b = final[:3], reference[:3]
-        return float(2.0 * math.atan2(np.linalg.norm(a - b), np.linalg.norm(a + b)))
+        return float(Sphere(2).dist(final[:3], reference[:3]))
     raise ValueError(f"model must be 'kelly' or 'sphere', got {model!r}")
 
 
@@ -179,7 +179,7 @@ def sphere_convergence(panel: str, steps: dict, duration: float, h_ref: float = 
                        check_h: tuple = (1e-4, 1e-5)) -> tuple[pd.DataFrame, dict]:
     """Global error at time `duration` of `varp.mvarp.simulate` for each method and step size.
 
-    The reference is the geodesic Heun step at `h_ref` (compiled loop of `varp.sweep`). Forward
+    The reference is the geodesic Heun step at `h_ref` (compiled loop of `varp.mvarp.compiled`). Forward
     Euler at the tiny steps `check_h` (compiled too) checks it: Euler must approach the reference
     at its own rate, so the two schemes agree on the limit.
 
@@ -222,28 +222,18 @@ def variant_label(method: str, h: float) -> str:
 
 
 def _kelly_metrics(experiment: str, method: str, h: float) -> dict:
-    """Metrics of one Kelly experiment at (method, h), by the compiled loop of varp.sweep, which
-    gives `varp.kelly.simulate`'s numbers bit for bit (tests/test_sweep.py) 20-100 times faster."""
-    from . import sweep
-    from .experiments import DATA
-    from .kelly_analysis import metrics
-    from .tables import read_settings
-
+    """Metrics of one Kelly experiment at (method, h), by the compiled loop of `varp.kelly.compiled`, which
+    gives `varp.kelly.simulate`'s numbers bit for bit (tests/test_compiled.py) 20-100 times faster."""
     setup = kelly_at(experiment, h, method)
-    return metrics(sweep.kelly_trajectory(setup), setup, read_settings(DATA / "metric_settings.csv", "kelly"))
+    return kelly_metrics(kelly_compiled.trajectory(setup), setup, read_settings(SETTINGS, "kelly"))
 
 
 def _sphere_metrics(panel: str, method: str, h: float, compiled: bool = False) -> dict:
     """Metrics of one S^2 panel at (method, h) (same time steps x h), by `varp.mvarp.simulate`, or
-    with `compiled` by `varp.sweep.sphere_trajectory` (the same scheme, equal to rounding)."""
-    from . import sweep
-    from .experiments import DATA
-    from .sphere_analysis import metrics
-    from .tables import read_settings
-
+    with `compiled` by `varp.mvarp.compiled.trajectory` (the same scheme, equal to rounding)."""
     setup = sphere_at(panel, h, method)
-    run = sweep.sphere_trajectory(setup) if compiled else setup.simulate()
-    return metrics(run, setup, read_settings(DATA / "metric_settings.csv", "sphere"))
+    run = sphere_compiled.trajectory(setup) if compiled else setup.simulate()
+    return sphere_metrics(run, setup, read_settings(SETTINGS, "sphere"))
 
 
 def _check_variants(model: str, variants) -> list:
@@ -268,15 +258,12 @@ def metrics_across(model: str, variants: list, experiments: list | None = None, 
                    client=None, workers: int = 2, progress: bool | None = None) -> dict:
     """{variant label: {experiment: metrics}} for each (method, h) variant and experiment.
 
-    Kelly runs use the compiled loop of `varp.sweep` (bit for bit `varp.kelly.simulate`). S^2 runs
+    Kelly runs use the compiled loop of `varp.mvarp.compiled` (bit for bit `varp.kelly.simulate`). S^2 runs
     use it too when `compiled` (same scheme as `varp.mvarp.simulate`, equal to rounding, a hundred
     times faster at h = 0.001), else `varp.mvarp.simulate` itself, as notebook 04 does. One task per
-    (experiment, variant) goes to `varp.sweep.map_tasks` (the local process pool by default, or a
+    (experiment, variant) goes to `varp.batch.map_tasks` (the local process pool by default, or a
     Dask `client`), longest first.
     """
-    from . import sweep
-    from .experiments import kelly_rows, sphere_rows
-
     checked = _check_variants(model, variants)
     rows = kelly_rows() if model == "kelly" else sphere_rows()
     experiments = list(rows) if experiments is None else list(experiments)
@@ -289,7 +276,7 @@ def metrics_across(model: str, variants: list, experiments: list | None = None, 
             * (4.0 if method == "rk4" else 2.0 if method == "heun" else 1.0) for e, method, h in tasks]
     order = sorted(range(len(tasks)), key=lambda k: -cost[k])   # longest first: the pool balances
     extra = () if model == "kelly" else (bool(compiled),)
-    done = sweep.map_tasks(fn, [tasks[k] + extra for k in order], client=client, workers=workers,
+    done = batch.map_tasks(fn, [tasks[k] + extra for k in order], client=client, workers=workers,
                            progress=progress, label=f"{model} runs", unit="run")
     results = [None] * len(tasks)
     for k, r in zip(order, done):
@@ -315,7 +302,7 @@ def claims_across(model: str, variants: list, metrics: dict | None = None, *, co
     compiled : bool
         S^2 runs by the compiled loop (see `metrics_across`).
     client, workers, progress
-        Where the runs go, as in `varp.sweep.map_tasks`.
+        Where the runs go, as in `varp.batch.map_tasks`.
 
     Returns
     -------
@@ -324,8 +311,6 @@ def claims_across(model: str, variants: list, metrics: dict | None = None, *, co
         (3 significant figures) and whether the claim holds, and ``flips`` (True when some variant's
         verdict differs from another's).
     """
-    from .experiments import DATA
-
     checked = _check_variants(model, variants)
     if metrics is None:
         metrics = metrics_across(model, checked, compiled=compiled, client=client, workers=workers,
@@ -368,3 +353,24 @@ def compact(table: pd.DataFrame) -> pd.DataFrame:
         out[label] = [f"{v:g} {'✓' if h else '✗'}" for v, h in zip(table[label], table[f"{label} holds"])]
     out["flips"] = ["FLIPS" if f else "" for f in table["flips"]]
     return out
+
+
+# --------------------------------------------------------------------------------------------------
+# for reading: errors without the digits the CPU decides
+# --------------------------------------------------------------------------------------------------
+
+def rounded(table: pd.DataFrame, floor: float = 1e-10) -> pd.DataFrame:
+    """A convergence table with its errors at 3 significant figures, and those below `floor` (the
+    references' own accuracy, where the last bits of the CPU decide) shown as '< floor'."""
+    out = table.copy()
+    out["error"] = [f"{v:.3g}" if v >= floor else f"< {floor:g}" for v in out["error"]]
+    return out
+
+
+def at_most(x: float) -> str:
+    """The power of ten just above x: how accurate a reference is, without its noisy digits.
+
+    >>> at_most(3e-12)
+    '< 1e-11'
+    """
+    return f"< 1e{int(np.ceil(np.log10(x)))}" if x > 0 else "0"

@@ -1,4 +1,4 @@
-"""Figures of the Levine swarm (varp/swarm.py). Each function takes results and returns a Figure.
+"""Figures of the Levine swarm (`varp.swarm`). Each function takes results and returns a Figure.
 
 - `snapshots`: particles and their velocity arrows at a few times of a run;
 - `order_parameters`: P(t) and M(t) of one or more runs;
@@ -11,7 +11,8 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from . import swarm
+from .metrics import radius_of_gyration
+from .model import SwarmRun, angular_momentum, polarisation
 
 REGIME_LETTER = {"mill": "M", "flock": "F", "collapse": "C", "clump": "K", "dispersed": "D"}
 
@@ -32,7 +33,7 @@ def snapshots(run, times=None, *, window=None, arrow_length=None, title=None) ->
     idx = _frame_indices(run, times)
     cruise = run.params["alpha"] / run.params["beta"]
     if window is None:
-        window = max(2.0, 2.5 * float(swarm.radius_of_gyration(run.x[-1])))
+        window = max(2.0, 2.5 * float(radius_of_gyration(run.x[-1])))
     if arrow_length is None:
         arrow_length = 0.15 * window
     fig = Figure(figsize=(3.0 * len(idx), 3.2), layout="constrained")
@@ -47,8 +48,8 @@ def snapshots(run, times=None, *, window=None, arrow_length=None, title=None) ->
         ax.set_xlim(-window, window)
         ax.set_ylim(-window, window)
         ax.set_aspect("equal")
-        P = float(swarm.polarisation(v))
-        M = float(swarm.angular_momentum(x, v))
+        P = float(polarisation(v))
+        M = float(angular_momentum(x, v))
         ax.set_title(f"t = {run.t[k]:.0f}   P = {P:.2f}   M = {M:.2f}", fontsize=9)
         ax.set_xlabel("x - centre")
     axes[0].set_ylabel("y - centre")
@@ -59,7 +60,7 @@ def snapshots(run, times=None, *, window=None, arrow_length=None, title=None) ->
 
 def order_parameters(runs, *, title=None) -> Figure:
     """P(t) and M(t): `runs` is a SwarmRun or a {label: SwarmRun} dict."""
-    if isinstance(runs, swarm.SwarmRun):
+    if isinstance(runs, SwarmRun):
         runs = {None: runs}
     fig = Figure(figsize=(8.0, 3.0), layout="constrained")
     ax_p, ax_m = fig.subplots(1, 2, sharey=True)
@@ -80,10 +81,10 @@ def order_parameters(runs, *, title=None) -> Figure:
 
 
 def regime_grid(table, *, title=None) -> Figure:
-    """The (C, l) grid of `swarm.regime_grid` coloured by final P (left) and M (right).
+    """The (C, l) grid of `varp.swarm.report.regime_grid` coloured by final P (left) and M (right).
 
     Each cell carries the letter of its regime (M mill, F flock, C collapse, K clump, D dispersed,
-    see `swarm.classify`); the dashed curve is C l^2 = 1: catastrophic below-left of it (C l^2 < 1),
+    see `varp.swarm.metrics.classify`); the dashed curve is C l^2 = 1: catastrophic below-left of it (C l^2 < 1),
     H-stable above-right.
     """
     Cs = np.sort(table["C"].unique())
@@ -130,7 +131,7 @@ def _edges(centres):
 
 
 def size_scaling(table, *, title=None) -> Figure:
-    """R_g and mean nearest-neighbour distance against N (log-log), from `swarm.size_scaling`.
+    """R_g and mean nearest-neighbour distance against N (log-log), from `varp.swarm.report.size_scaling`.
 
     The dotted line is R_g proportional to sqrt(N), the growth of a swarm at fixed density.
     """

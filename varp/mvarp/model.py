@@ -17,7 +17,8 @@ Since grad_x d(x, q) = -log_x(q)/d(x, q), the control field is
     v^{k+1} = P^{x^k -> x^{k+1}}((1 - h mu) v^k + h u^k).                                 (eq 52)
 
 Everything here is written against the verbs of `varp.manifolds.Manifold`; the same code runs on
-`Sphere(2)` (the paper's figures 15-20) and in the plane `Euclidean(2)`.
+`Sphere(2)` (the paper's figures 15-20) and in the plane `Euclidean(2)`. `varp.mvarp.compiled` runs
+the same scheme on S^2 in compiled loops, for batches and long runs.
 
 >>> from varp.manifolds import Sphere, latlon_to_point, aimed_velocity
 >>> S2 = Sphere(2)
@@ -35,11 +36,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ._checks import NonFiniteValue, finite_vector, non_finite_state, positive, positive_int
-from .manifolds import Manifold
-from .potentials import Source, check_sources, profile
+from .._checks import NonFiniteValue, finite_vector, non_finite_state, positive, positive_int
+from ..manifolds import Manifold
+from ..potentials import Source, check_sources, profile
 
-__all__ = ["Source", "ControlField", "control_field", "potential", "simulate", "columns", "METHODS"]
+__all__ = ["Source", "ControlField", "control_field", "potential", "simulate", "heun_step", "columns", "METHODS"]
 
 
 def columns(k: int) -> list[str]:
@@ -175,7 +176,7 @@ def _check_start(manifold: Manifold, sources, x0) -> None:
 METHODS = ("euler", "heun")
 
 
-def _heun_step(manifold: Manifold, field: "ControlField", mu: float, h: float, x, v):
+def heun_step(manifold: Manifold, field: "ControlField", mu: float, h: float, x, v):
     """One step of the geodesic Heun (explicit trapezoidal) scheme: second order, not in the paper.
 
     With sigma(x, v) = -mu v + u(x, v) the right-hand side of eq 44:
@@ -208,7 +209,7 @@ def simulate(manifold: Manifold, sources, x0, v0, alpha: float, mu: float, steps
     x^{k+1} = exp_{x^k}(h v^k),   v^{k+1} = P^{x^k -> x^{k+1}}((1 - h mu) v^k + h u^k),
 
     with u^k the control field of eq 42 at (x^k, v^k). Uses only the `Manifold` verbs.
-    `method="heun"` replaces eq 52 by a second-order geodesic Heun step (`_heun_step`), the
+    `method="heun"` replaces eq 52 by a second-order geodesic Heun step (`heun_step`), the
     reference against which notebook 05 measures the error of eq 52.
 
     Parameters
@@ -268,7 +269,7 @@ def simulate(manifold: Manifold, sources, x0, v0, alpha: float, mu: float, steps
                     x_next = manifold.exp(x, h * v)
                     v = manifold.transport(x, x_next, damp * v + h * u)
                 else:
-                    x_next, v = _heun_step(manifold, field, mu, h, x, v)
+                    x_next, v = heun_step(manifold, field, mu, h, x, v)
             except NonFiniteValue:
                 # an intermediate overflowed: report the last finite state and the step
                 raise non_finite_state("mvarp.simulate", n + 1, {"x": x.tolist(), "v": v.tolist()}) from None

@@ -18,6 +18,7 @@ plant keeps the real psi = 0.064 kg m^2/s, as the paper's simulations must (with
 cannot settle into its orbit round the target).
 
 `simulate` integrates eq 5 by forward Euler (eqs 29-32), as the paper does, with h = 0.01 s.
+`varp.kelly.compiled` runs the same equations in compiled loops, for batches and long runs.
 
 >>> target = Source((12.0, 12.0), Ca=4.0, la=5.0)
 >>> run = simulate([target], start=(0.0, 0.0), theta0=0.0, alpha=0.2, t_final=1.0)
@@ -35,8 +36,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
-from ._checks import finite_real, finite_vector, non_finite_state, nonnegative, positive
-from .potentials import Source, check_sources, planar_gradient, planar_terms
+from .._checks import finite_real, finite_vector, non_finite_state, nonnegative, positive
+from ..potentials import Source, check_sources, planar_gradient, planar_terms  # noqa: F401 (Source: the doctests)
 
 TWO_PI = 2.0 * math.pi
 COLUMNS = ["t", "x", "y", "u", "v", "theta", "omega", "FR", "FL"]
@@ -51,7 +52,8 @@ class Robot:
     J    : moment of inertia, 0.5 kg m^2
     psi  : angular friction coefficient, 0.064 kg m^2/s (kept in the plant, neglected by the law)
     r_f  : half the distance between the fans, 0.124 m
-    F_max: the most one fan can push, 4.5 N (the law does not clip to it; see `thrust_range`)
+    F_max: the most one fan can push, 4.5 N (the law does not clip to it: notebook 03 shows the
+           thrusts it commands, negative ones and beyond F_max included)
     """
 
     m: float = 5.15
@@ -81,15 +83,33 @@ def wrap_angle(theta):
     return np.where(w >= TWO_PI, 0.0, w)  # mod of a tiny negative number rounds up to 2 pi
 
 
-def thrusts_from_gradient(gx: float, gy: float, theta: float, alpha: float) -> tuple[float, float]:
-    """F_R, F_L (eqs 20-23) from grad V = (gx, gy) at the robot and its heading theta."""
+def thrusts_from_gradient(gx, gy, cos_theta, sin_theta, alpha):
+    """Fan thrusts F_R, F_L (eqs 20-23) from grad V = (gx, gy) at the robot and its heading
+    (cos theta, sin theta).
+
+    Plain arithmetic, so the same function serves the step loop (floats), numpy arrays of many
+    robots, and the compiled batch loops of `varp.kelly.compiled`, which compile it with numba.
+
+    >>> FR, FL = thrusts_from_gradient(-0.4, 0.0, 1.0, 0.0, alpha=0.2)   # pulled straight ahead
+    >>> round(FR, 12), round(FL, 12)                                  # alpha/2 + 0.1 each: in sync
+    (0.3, 0.3)
+    """
     F1 = -0.5 * gx  # eq 20
     F2 = -0.5 * gy  # eq 21
-    c = math.cos(theta)
-    s = math.sin(theta)
-    FR = 0.5 * alpha + (c - s) * F1 + (s + c) * F2  # eq 22
-    FL = 0.5 * alpha + (c + s) * F1 + (s - c) * F2  # eq 23
+    FR = 0.5 * alpha + (cos_theta - sin_theta) * F1 + (sin_theta + cos_theta) * F2  # eq 22
+    FL = 0.5 * alpha + (cos_theta + sin_theta) * F1 + (sin_theta - cos_theta) * F2  # eq 23
     return FR, FL
+
+
+def plant_rates(u, v, omega, FR, FL, cos_theta, sin_theta, m, mu, J, psi, r_f):
+    """d/dt (x, y, u, v, theta, Omega) of the Kelly robot pushed by its fans (eq 5).
+
+    Plain arithmetic, like `thrusts_from_gradient`: the step loops, numpy and the compiled batch
+    loops all use this one function.
+    """
+    push = FR + FL
+    return (u, v, (-mu * u + push * cos_theta) / m, (-mu * v + push * sin_theta) / m, omega,
+            (-psi * omega + (FR - FL) * r_f) / J)
 
 
 def fan_thrusts(sources, x: float, y: float, theta: float, alpha: float) -> tuple[float, float]:
@@ -116,21 +136,17 @@ def fan_thrusts(sources, x: float, y: float, theta: float, alpha: float) -> tupl
     theta = finite_real("theta", theta)
     alpha = positive("alpha", alpha)
     gx, gy = planar_gradient(planar_terms(sources), x, y)
-    return thrusts_from_gradient(gx, gy, theta, alpha)
+    return thrusts_from_gradient(gx, gy, math.cos(theta), math.sin(theta), alpha)
 
 
 def derivatives(terms, alpha: float, robot: Robot, state):
     """Right-hand side of eq 5 under the VARP law: d/dt (x, y, u, v, theta, Omega), and F_R, F_L."""
     x, y, u, v, th, om = state
     gx, gy = planar_gradient(terms, x, y)
-    FR, FL = thrusts_from_gradient(gx, gy, th, alpha)
-    push = FR + FL
-    return ((u, v,
-             (-robot.mu * u + push * math.cos(th)) / robot.m,
-             (-robot.mu * v + push * math.sin(th)) / robot.m,
-             om,
-             (-robot.psi * om + (FR - FL) * robot.r_f) / robot.J),
-            FR, FL)
+    c = math.cos(th)
+    s = math.sin(th)
+    FR, FL = thrusts_from_gradient(gx, gy, c, s, alpha)
+    return plant_rates(u, v, om, FR, FL, c, s, robot.m, robot.mu, robot.J, robot.psi, robot.r_f), FR, FL
 
 
 def check_start(sources, start) -> tuple[float, float]:

@@ -19,6 +19,10 @@ dimension (S^2 for k = 3). Distances are geodesic (radians on the unit sphere).
     barrier_crossings   S^2: how often the path crosses the great-circle arc from a to b
     coverage            S^2: share of equal-area cells of the sphere that the path visits
 
+and `metrics(run, setup, settings)`, every metric of `data/sphere_claims.csv` from one run, as a flat
+dict {name: number} (NaN where a metric does not apply, e.g. an orbit radius for a run that is never
+captured), with the settings of the rows `sphere` of `data/metric_settings.csv`.
+
 >>> import pandas as pd
 >>> run = pd.DataFrame({"step": [0, 1], "t": [0.0, 0.01], "x1": [1.0, 0.0], "x2": [0.0, 1.0],
 ...                     "x3": [0.0, 0.0], "v1": [0.0, 0.0], "v2": [1.0, 0.0], "v3": [0.0, 0.0]})
@@ -33,7 +37,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from .manifolds import Manifold, Sphere, quarter_turn
+from ..manifolds import Manifold, Sphere, latlon_to_point, quarter_turn
 
 
 def _k(run: pd.DataFrame) -> int:
@@ -294,7 +298,75 @@ def coverage(run: pd.DataFrame, n_bands: int = 18, n_sectors: int = 36) -> float
     return len(set(zip(band.tolist(), sector.tolist()))) / (n_bands * n_sectors)
 
 
+NAN = float("nan")
+
+
+def _flag(value) -> float:
+    return 1.0 if value else 0.0
+
+
+def metrics(run, setup, settings: dict) -> dict:
+    """Every metric the sphere claims use, computed from one run (an `mvarp.simulate` DataFrame)."""
+    q = np.asarray(setup.target.position)
+    x0 = np.asarray(setup.x0)
+    h = setup.h
+    last = int(run["step"].iloc[-1])
+    half = last // 2
+    d = distance_to(run, q)
+
+    out = {"min_target_distance": float(d.min())}
+    arr = first_arrival(run, q, settings["arrival_radius"])
+    cap = capture_step(run, q, settings["capture_radius"])
+    out["arrival_step"] = float(arr) if arr is not None else NAN
+    out["captured"] = _flag(cap is not None)
+    out["orbit_radius"] = orbit_radius(run, q, start=cap) if cap is not None else NAN
+    out["fraction_near"] = fraction_near(run, q, settings["capture_radius"])
+    out["reached_wide"] = _flag(first_arrival(run, q, settings["approach_radius"]) is not None)
+    out["median_distance_second_half"] = float(np.median(d[half:]))
+    out["coverage"] = coverage(run)
+    out["visits"] = float(visits(run, q, settings["visit_radius"]))
+
+    offset = np.degrees(np.abs(geodesic_offset(run, x0, q)))
+    upto = arr + 1 if arr is not None else len(run)
+    out["max_offset_before_arrival_deg"] = float(offset[:upto].max())
+    if arr is not None:
+        w = abs(winding(run, q, start=arr))
+        out["winding_after_arrival"] = w
+        out["turn_rate_after_arrival"] = w / max((last - arr) * h, h)
+    else:
+        out["winding_after_arrival"] = NAN
+        out["turn_rate_after_arrival"] = NAN
+    out["winding_second_half"] = abs(winding(run, q, start=half))
+    turning = signed_turning(run)
+    t_total = len(run) * h
+    out["turning_rate"] = float(np.abs(turning).sum()) / t_total
+    out["turning_roughness"] = float(np.abs(np.diff(turning)).sum()) / t_total
+
+    if setup.obstacles:
+        lr = min(o.lr for o in setup.obstacles)
+        closest = [closest_approach(run, o.position)[0] for o in setup.obstacles]
+        out["closest_obstacle"] = float(min(closest))
+        out["closest_obstacle_over_lr"] = float(min(c / o.lr for c, o in zip(closest, setup.obstacles)))
+        first = np.asarray(setup.obstacles[0].position)
+        near = distance_to(run, first) <= settings["obstacle_near_factor"] * lr
+        k = int(np.argmax(near)) if near.any() else len(run) - 1
+        out["offset_until_near_obstacle_deg"] = float(offset[:k + 1].max())
+        if len(setup.obstacles) >= 3:
+            # A barrier: the shorter great-circle arc through its southern- and northernmost obstacles.
+            lats, lons = setup.row["obstacle_lat"], setup.row["obstacle_lon"]
+            south = latlon_to_point(min(lats), lons[int(np.argmin(lats))])
+            north = latlon_to_point(max(lats), lons[int(np.argmax(lats))])
+            out["barrier_crossings"] = float(barrier_crossings(run, south, north))
+        else:
+            out["barrier_crossings"] = NAN
+    else:
+        for k in ("closest_obstacle", "closest_obstacle_over_lr", "offset_until_near_obstacle_deg",
+                  "barrier_crossings"):
+            out[k] = NAN
+    return out
+
+
 __all__ = ["positions", "velocities", "distance_to", "first_arrival", "capture_step", "closest_approach",
            "fraction_near", "orbit_radius", "winding", "path_length", "total_turning", "signed_turning",
            "visits", "geodesic_offset",
-           "barrier_crossings", "coverage"]
+           "barrier_crossings", "coverage", "metrics"]

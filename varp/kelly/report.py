@@ -1,4 +1,5 @@
-"""What notebook 03 calls: run an experiment of Figures 2-14, draw it, save it, judge its claims.
+"""What notebook 03 calls: run an experiment of Figures 2-14, draw it, save it, judge its claims;
+and the barrier study (`barrier_robustness`): do the verdicts of Figs 6-9 survive moving the barrier?
 
 >>> report = KellyReport(experiment="fig02", figures_dir=None)
 >>> report.is_selected("fig02"), report.is_selected("fig03")
@@ -7,12 +8,17 @@
 
 from __future__ import annotations
 
-from .experiments import DATA, KELLY_TABLE, kelly_rows, kelly_setup
-from .io import save_figure
-from .kelly_analysis import metrics, plot_extent
-from .plots import kelly_figure
-from .report import FIGURES, ClaimsReport  # noqa: F401  (FIGURES: the committed figures folder)
-from .tables import pick
+from dataclasses import replace
+
+import numpy as np
+
+from ..claims import ClaimsReport
+from ..io import save_figure
+from ..paths import DATA
+from ..tables import pick
+from .figures import kelly_figure
+from .metrics import arrival_index, distance_to, metrics, plot_extent
+from .setups import KELLY_TABLE, kelly_rows, kelly_setup
 
 KELLY_CLAIMS = DATA / "kelly_claims.csv"
 
@@ -68,3 +74,25 @@ class KellyReport(ClaimsReport):
             save_figure(fig, self.figures_dir / f"{exp}.png")
         self.judge(self.claims_table(exp))
         return fig
+
+
+def barrier_robustness(setup, perturbations, settings: dict) -> list[dict]:
+    """Does the robot reach the target when the obstacles are moved a little?
+
+    Each perturbation (scale, dx, dy) scales the obstacles' offsets from their centroid by `scale`
+    (the spacing of a barrier) and then moves them all by (dx, dy) metres. Returns one row per
+    perturbation: how much a verdict such as 'trapped' or 'overcomes the barrier' depends on exactly
+    where the barrier stands.
+    """
+    P = np.array([o.position for o in setup.obstacles])
+    centre = P.mean(axis=0)
+    rows = []
+    for scale, dx, dy in perturbations:
+        Q = centre + (P - centre) * scale + np.array([dx, dy])
+        moved = replace(setup, obstacles=tuple(replace(o, position=(float(q[0]), float(q[1])))
+                                               for o, q in zip(setup.obstacles, Q)))
+        run = moved.simulate()
+        d = distance_to(run["x"].to_numpy(), run["y"].to_numpy(), moved.target.position)
+        rows.append({"spacing x": scale, "dx (m)": dx, "dy (m)": dy,
+                     "reaches target": arrival_index(d, settings["arrival_radius"]) is not None})
+    return rows

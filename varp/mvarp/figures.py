@@ -12,8 +12,8 @@ import numpy as np
 from matplotlib import colormaps, colors
 from matplotlib.figure import Figure
 
-from . import sphere_metrics as SM
-from .mvarp import potential
+from . import metrics as SM
+from .model import potential
 
 
 def view_direction(run, setup) -> np.ndarray:

@@ -1,5 +1,6 @@
-"""Tests of varp.sweep: the batch engine gives the single-run simulators' numbers, stops early only
-when the outcome is certain, gives the same result wherever it runs, and refuses bad input."""
+"""Tests of the batch engine (varp.batch, varp.kelly.compiled.batch, varp.mvarp.compiled.batch) and
+the maps built on it (varp.studies.maps): a batch gives the single-run simulators' numbers, stops early
+only when the outcome is certain, gives the same result wherever it runs, and refuses bad input."""
 
 import json
 import math
@@ -12,10 +13,15 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from varp import sweep
-from varp.experiments import DATA, kelly_setup, sphere_setup
-from varp.kelly_analysis import metrics as kelly_metrics
-from varp.sphere_analysis import metrics as sphere_metrics
+from varp import batch
+from varp.kelly import compiled as kc
+from varp.kelly.metrics import metrics as kelly_metrics
+from varp.kelly.setups import kelly_setup
+from varp.mvarp import compiled as mc
+from varp.mvarp.metrics import metrics as sphere_metrics
+from varp.mvarp.setups import sphere_setup
+from varp.paths import DATA
+from varp.studies import maps
 from varp.tables import read_settings
 
 KELLY_SETTINGS = read_settings(DATA / "metric_settings.csv", "kelly")
@@ -31,30 +37,20 @@ def grid(n, lo=-4.0, hi=16.0):
     return {"start_x": X.ravel(), "start_y": Y.ravel()}
 
 
-# --- the Kelly kernel against varp.kelly.simulate ----------------------------------------------------
-
-@pytest.mark.parametrize("exp, method", [("fig03", "euler"), ("fig03", "rk4"), ("fig06", "euler"),
-                                         ("fig09", "euler")])
-def test_kelly_trajectory_is_kelly_simulate_bit_for_bit(exp, method):
-    setup = kelly_setup(exp, {"t_final": 150} if exp == "fig09" else None, method=method)
-    a = setup.simulate()
-    b = sweep.kelly_trajectory(setup)
-    assert list(b.columns) == list(a.columns)
-    assert np.array_equal(a.to_numpy(), b.to_numpy())
-
+# --- the Kelly batch against varp.kelly.model.simulate ------------------------------------------------
 
 @pytest.mark.parametrize("exp", ["fig03", "fig06", "fig10"])
 def test_batch_final_state_and_summaries_match_simulate_and_metrics(exp):
     setup = kelly_setup(exp)
     run = setup.simulate()
     m = kelly_metrics(run, setup, KELLY_SETTINGS)
-    full = sweep.kelly(setup, stop_on=(), **RADII, **LOCAL).iloc[0]
+    full = kc.batch(setup, stop_on=(), **RADII, **LOCAL).iloc[0]
     assert np.allclose(full[STATE].to_numpy(float), run.iloc[-1][STATE].to_numpy(float), rtol=0, atol=1e-9)
     assert full["t_end"] == pytest.approx(setup.t_final)
     assert full["min_target_distance"] == pytest.approx(m["min_target_distance"], abs=1e-12)
     assert full["min_obstacle_distance"] == pytest.approx(m["min_obstacle_clearance"], abs=1e-12)
     assert full["peak_thrust"] == pytest.approx(m["peak_thrust"], abs=1e-12)
-    early = sweep.kelly(setup, **RADII, **LOCAL).iloc[0]
+    early = kc.batch(setup, **RADII, **LOCAL).iloc[0]
     assert early["outcome"] == "reached"
     assert early["arrival_time"] == pytest.approx(m["arrival_time"]) == pytest.approx(early["t_end"])
     # stopped at arrival: the state then is the run's row at that time
@@ -65,21 +61,21 @@ def test_batch_final_state_and_summaries_match_simulate_and_metrics(exp):
 def test_outcomes_and_early_stops():
     setup = kelly_setup("fig08", {"t_final": 100})
     starts = {"start_x": [11.0, 6.8, 0.0, 20.0], "start_y": [11.5, 9.4, 0.0, 20.0]}
-    out = sweep.kelly(setup, starts, **RADII, **LOCAL)
+    out = kc.batch(setup, starts, **RADII, **LOCAL)
     assert out["outcome"].tolist() == ["reached", "collided", "timed_out", "reached"]
     assert out.loc[0, "t_end"] == out.loc[0, "arrival_time"] < 100
     assert out.loc[1, "t_end"] == out.loc[1, "collision_time"] == 0.0      # 0.2 m from O1 at the start
     assert out.loc[2, "t_end"] == 100.0 and math.isnan(out.loc[2, "arrival_time"])
     assert out.loc[1, "min_obstacle_distance"] <= 0.25
     # without stopping, the collided start runs on and its first event stays the outcome
-    on = sweep.kelly(setup, {k: v[1:2] for k, v in starts.items()}, stop_on=("reached",), **RADII, **LOCAL)
+    on = kc.batch(setup, {k: v[1:2] for k, v in starts.items()}, stop_on=("reached",), **RADII, **LOCAL)
     assert on.loc[0, "outcome"] == "collided" and on.loc[0, "t_end"] > 0.0
 
 
 def test_varied_columns_are_those_of_the_table():
     base = kelly_setup("fig03")
     vary = {"alpha": [0.2, 0.5], "theta0_deg": [46.0, 10.0], "Ca_T": [4.0, 6.0], "target_x": [12.0, 11.0]}
-    out = sweep.kelly(base, vary, stop_on=(), **RADII, **LOCAL)
+    out = kc.batch(base, vary, stop_on=(), **RADII, **LOCAL)
     for i in range(2):
         one = kelly_setup("fig03", {k: v[i] for k, v in vary.items()})
         last = one.simulate().iloc[-1]
@@ -87,7 +83,7 @@ def test_varied_columns_are_those_of_the_table():
     assert list(out.columns[:4]) == list(vary)
 
 
-# --- the S^2 kernel against varp.mvarp.simulate and varp.sphere_analysis ----------------------------
+# --- the S^2 batch against varp.mvarp.model.simulate and varp.mvarp.metrics -------------------------
 
 @pytest.mark.parametrize("panel, method", [("fig15a", "euler"), ("fig15d", "euler"), ("fig17", "euler"),
                                            ("fig19", "heun"), ("fig15b", "heun")])
@@ -95,7 +91,7 @@ def test_sphere_summaries_match_mvarp_and_sphere_metrics(panel, method):
     setup = sphere_setup(panel, method=method)
     run = setup.simulate()
     m = sphere_metrics(run, setup, SPHERE_SETTINGS)
-    o = sweep.sphere(setup, arrival_radius=SPHERE_SETTINGS["arrival_radius"],
+    o = mc.batch(setup, arrival_radius=SPHERE_SETTINGS["arrival_radius"],
                      capture_radius=SPHERE_SETTINGS["capture_radius"], **LOCAL).iloc[0]
     last = run.iloc[-1][["x1", "x2", "x3", "v1", "v2", "v3"]].to_numpy(float)
     assert np.allclose(o[["x1", "x2", "x3", "v1", "v2", "v3"]].to_numpy(float), last, rtol=0, atol=1e-9)
@@ -111,20 +107,10 @@ def test_sphere_summaries_match_mvarp_and_sphere_metrics(panel, method):
         assert o["min_obstacle_distance"] == pytest.approx(m["closest_obstacle"], abs=1e-12)
 
 
-@pytest.mark.parametrize("panel, method", [("fig15a", "euler"), ("fig17", "euler"), ("fig20a", "euler"),
-                                           ("fig19", "heun"), ("fig15d", "heun")])
-def test_sphere_trajectory_is_mvarp_simulate_to_rounding(panel, method):
-    setup = sphere_setup(panel, method=method)
-    a = setup.simulate()
-    b = sweep.sphere_trajectory(setup)
-    assert list(b.columns) == list(a.columns) and b["step"].tolist() == a["step"].tolist()
-    assert np.allclose(b.to_numpy(), a.to_numpy(), rtol=0, atol=1e-9)
-
-
 def test_sphere_vary_reaims_the_start_velocity_like_sphere_setup():
     base = sphere_setup("fig15a")
     vary = {"alpha": [2.0, 3.0], "Ca_T": [3.0, 5.0], "aim0": [10.0, -20.0], "speed0": [0.5, 0.3]}
-    out = sweep.sphere(base, vary, arrival_radius=0.1, capture_radius=0.2, **LOCAL)
+    out = mc.batch(base, vary, arrival_radius=0.1, capture_radius=0.2, **LOCAL)
     for i in range(2):
         one = sphere_setup("fig15a", {k: v[i] for k, v in vary.items()})
         last = one.simulate().iloc[-1][["x1", "x2", "x3"]].to_numpy(float)
@@ -133,8 +119,8 @@ def test_sphere_vary_reaims_the_start_velocity_like_sphere_setup():
 
 def test_sphere_collision_stops_the_run():
     setup = sphere_setup("fig17")
-    free = sweep.sphere(setup, arrival_radius=0.1, capture_radius=0.2, **LOCAL).iloc[0]
-    hit = sweep.sphere(setup, arrival_radius=0.1, capture_radius=0.2,
+    free = mc.batch(setup, arrival_radius=0.1, capture_radius=0.2, **LOCAL).iloc[0]
+    hit = mc.batch(setup, arrival_radius=0.1, capture_radius=0.2,
                        collision_radius=free["min_obstacle_distance"] + 1e-6, **LOCAL).iloc[0]
     assert free["outcome"] == "reached" and free["last_step"] == setup.steps
     assert hit["outcome"] == "collided" and hit["last_step"] == hit["collision_step"] < setup.steps
@@ -145,13 +131,13 @@ def test_sphere_collision_stops_the_run():
 def test_same_result_in_process_in_the_pool_in_any_chunking_and_any_order():
     setup = kelly_setup("fig08", {"t_final": 60})
     vary = grid(6)
-    a = sweep.kelly(setup, vary, **RADII, **LOCAL)
-    b = sweep.kelly(setup, vary, **RADII, workers=2, chunk_size=5, progress=False)
-    c = sweep.kelly(setup, vary, **RADII, workers=1, chunk_size=7, progress=False)
+    a = kc.batch(setup, vary, **RADII, **LOCAL)
+    b = kc.batch(setup, vary, **RADII, workers=2, chunk_size=5, progress=False)
+    c = kc.batch(setup, vary, **RADII, workers=1, chunk_size=7, progress=False)
     pd.testing.assert_frame_equal(a, b, check_exact=True)
     pd.testing.assert_frame_equal(a, c, check_exact=True)
     perm = np.random.default_rng(0).permutation(len(a))
-    d = sweep.kelly(setup, {k: v[perm] for k, v in vary.items()}, **RADII, **LOCAL)
+    d = kc.batch(setup, {k: v[perm] for k, v in vary.items()}, **RADII, **LOCAL)
     pd.testing.assert_frame_equal(a.iloc[perm].reset_index(drop=True), d, check_exact=True)
 
 
@@ -159,14 +145,14 @@ def test_a_dask_local_cluster_gives_the_local_result():
     distributed = pytest.importorskip("distributed")
     setup = kelly_setup("fig09", {"t_final": 40})
     vary = grid(5)
-    local = sweep.kelly(setup, vary, **RADII, workers=2, progress=False)
+    local = kc.batch(setup, vary, **RADII, workers=2, progress=False)
     sp = sphere_setup("fig15a")
     svary = {"alpha": np.linspace(1.0, 5.0, 6), "Ca_T": np.linspace(2.0, 8.0, 6)}
-    slocal = sweep.sphere(sp, svary, arrival_radius=0.1, capture_radius=0.2, steps=300, **LOCAL)
+    slocal = mc.batch(sp, svary, arrival_radius=0.1, capture_radius=0.2, steps=300, **LOCAL)
     with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=True,
                                   dashboard_address=None) as cluster, distributed.Client(cluster) as client:
-        remote = sweep.kelly(setup, vary, **RADII, client=client, chunk_size=4, progress=False)
-        sremote = sweep.sphere(sp, svary, arrival_radius=0.1, capture_radius=0.2, steps=300,
+        remote = kc.batch(setup, vary, **RADII, client=client, chunk_size=4, progress=False)
+        sremote = mc.batch(sp, svary, arrival_radius=0.1, capture_radius=0.2, steps=300,
                                client=client, progress=False)
     pd.testing.assert_frame_equal(local, remote, check_exact=True)
     pd.testing.assert_frame_equal(slocal, sremote, check_exact=True)
@@ -174,13 +160,15 @@ def test_a_dask_local_cluster_gives_the_local_result():
 
 SCRIPT = """
 import json, numpy as np
-from varp import sweep
-from varp.experiments import kelly_setup, sphere_setup
-k = sweep.kelly(kelly_setup("fig06", {"t_final": 3}), {"start_x": [0.0, 5.0], "start_y": [0.0, 7.0]},
+from varp.kelly import compiled as kc
+from varp.kelly.setups import kelly_setup
+from varp.mvarp import compiled as mc
+from varp.mvarp.setups import sphere_setup
+k = kc.batch(kelly_setup("fig06", {"t_final": 3}), {"start_x": [0.0, 5.0], "start_y": [0.0, 7.0]},
                 arrival_radius=0.5, collision_radius=0.25, workers=1, progress=False)
-s = sweep.sphere(sphere_setup("fig20a", method="heun"), {"alpha": [2.0, 4.0]}, arrival_radius=0.1,
+s = mc.batch(sphere_setup("fig20a", method="heun"), {"alpha": [2.0, 4.0]}, arrival_radius=0.1,
                  capture_radius=0.2, steps=60, workers=1, progress=False)
-t = sweep.kelly_trajectory(kelly_setup("fig03", {"t_final": 2}, method="rk4"))
+t = kc.trajectory(kelly_setup("fig03", {"t_final": 2}, method="rk4"))
 print(json.dumps([k.drop(columns="outcome").to_numpy().tolist(), s.drop(columns="outcome").fillna(-1).to_numpy().tolist(),
                   t.to_numpy().tolist()]))
 """
@@ -201,30 +189,30 @@ def test_numba_disable_jit_runs_the_same_loops_and_gives_the_same_numbers():
 
 def test_progress_bar_rules(monkeypatch):
     monkeypatch.setenv("VARP_BATCH", "1")
-    assert sweep.show_progress(None) is False
-    assert sweep.show_progress(True) is True
+    assert batch.show_progress(None) is False
+    assert batch.show_progress(True) is True
     monkeypatch.delenv("VARP_BATCH")
-    assert sweep.show_progress(False) is False
+    assert batch.show_progress(False) is False
     with pytest.raises(ValueError, match="progress must be None, True or False, got 'yes'"):
-        sweep.show_progress("yes")
+        batch.show_progress("yes")
 
 
 def test_progress_bar_goes_to_stderr_only(capsys):
-    sweep.kelly(kelly_setup("fig02", {"t_final": 1}), {"start_x": [0.0, 1.0]}, **RADII, workers=1,
+    kc.batch(kelly_setup("fig02", {"t_final": 1}), {"start_x": [0.0, 1.0]}, **RADII, workers=1,
                 progress=True)
     captured = capsys.readouterr()
-    assert "sweep fig02" in captured.err and "2/2" in captured.err and captured.out == ""
+    assert "batch fig02" in captured.err and "2/2" in captured.err and captured.out == ""
 
 
 # --- maps ------------------------------------------------------------------------------------------------
 
 def test_maps_table_and_a_tiny_basin():
-    rows = sweep.map_rows()
+    rows = maps.map_rows()
     assert {"basin_fig08", "basin_fig09", "sphere_alpha_Ca"} <= set(rows)
     assert all(r["grid_n"] >= 100 for k, r in rows.items() if k.startswith("basin"))
     assert rows["sphere_alpha_Ca"]["grid_n"] >= 50
-    m = sweep.outcome_map("basin_fig08", grid_n=3, **LOCAL)
-    assert m.shape == (3, 3) and set(m.labels.ravel()) <= set(sweep.KELLY_CATEGORIES)
+    m = maps.outcome_map("basin_fig08", grid_n=3, **LOCAL)
+    assert m.shape == (3, 3) and set(m.labels.ravel()) <= set(maps.KELLY_CATEGORIES)
     assert m.counts()["cells"].sum() == 9
     x, y = np.meshgrid(m.x, m.y)
     theta = m.table["theta0_deg"].to_numpy().reshape(3, 3)
@@ -237,7 +225,7 @@ def test_sphere_regimes_classification():
                           "arrival_step": [10.0, 5.0, np.nan, np.nan],
                           "capture_step": [12.0, np.nan, np.nan, np.nan],
                           "median_distance_second_half": [0.05, 0.3, 1.5, 0.1]})
-    assert sweep.classify_sphere(table, 0.2, 0.5).tolist() == ["reaches", "orbits", "wanders", "collided"]
+    assert maps.classify_sphere(table, 0.2, 0.5).tolist() == ["reaches", "orbits", "wanders", "collided"]
 
 
 # --- bad input -------------------------------------------------------------------------------------------
@@ -247,7 +235,7 @@ FIG15 = sphere_setup("fig15a")
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    (dict(vary={"speed": [1.0]}), r"vary: 'speed' is not a column a Kelly sweep can vary; known: start_x"),
+    (dict(vary={"speed": [1.0]}), r"vary: 'speed' is not a column a Kelly batch can vary; known: start_x"),
     (dict(vary={"alpha": [0.2, math.nan]}), r"vary\['alpha'\] must be finite, got nan"),
     (dict(vary={"alpha": [[0.2]]}), r"vary\['alpha'\] must be a 1-D array .* got shape \(1, 1\)"),
     (dict(vary={"alpha": ["a"]}), r"vary\['alpha'\] must be numbers"),
@@ -256,7 +244,7 @@ FIG15 = sphere_setup("fig15a")
     (dict(vary=[1.0]), r"vary must be a dict"),
     (dict(vary={"alpha": [0.2, -1.0]}), r"alpha must be > 0, got -1\.0"),
     (dict(vary={"Ca_T": [-1.0]}), r"Ca_T must be >= 0, got -1\.0"),
-    (dict(vary={"la_T": [0.0]}), r"la_T must be > 0 where Ca_T is non-zero, got 0\.0"),
+    (dict(vary={"la_T": [0.0]}), r"la_T must be > 0 where Ca_T = 4\.0 is non-zero, got 0\.0"),
     (dict(stop_on=("arrived",)), r"stop_on: unknown outcome 'arrived'"),
     (dict(stop_on=("timed_out",)), r"stop_on: unknown outcome 'timed_out'"),
     (dict(workers=0), r"workers must be a whole number > 0, got 0"),
@@ -266,51 +254,51 @@ FIG15 = sphere_setup("fig15a")
     (dict(collision_radius=math.inf), r"collision_radius must be finite, got inf"),
     (dict(client="localhost:8786"), r"client must be a dask.distributed.Client"),
     (dict(progress=1), r"progress must be None, True or False, got 1"),
-    (dict(setup="fig03"), r"setup must be a varp.experiments.KellySetup"),
+    (dict(setup="fig03"), r"setup must be a varp.kelly.setups.KellySetup"),
     (dict(setup=replace(FIG03, h=0.0)), r"h must be > 0, got 0\.0"),
     (dict(setup=replace(FIG03, t_final=-1.0)), r"t_final must be > 0, got -1\.0"),
     (dict(setup=replace(FIG03, method="heun")), r"setup.method must be one of \('euler', 'rk4'\)"),
 ])
-def test_kelly_sweep_bad_input(kwargs, match):
+def test_kelly_batch_bad_input(kwargs, match):
     args = dict(setup=FIG03, vary=None, **RADII, workers=1, progress=False)
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
-        sweep.kelly(args.pop("setup"), args.pop("vary"), **args)
+        kc.batch(args.pop("setup"), args.pop("vary"), **args)
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    (dict(vary={"start_x": [0.0]}), r"vary: 'start_x' is not a column a sphere sweep can vary"),
+    (dict(vary={"start_x": [0.0]}), r"vary: 'start_x' is not a column a sphere batch can vary"),
     (dict(vary={"alpha": [math.inf]}), r"vary\['alpha'\] must be finite, got inf"),
-    (dict(vary={"x0_lon": [45.0]}), r"trajectory 0 starts on the target"),
+    (dict(vary={"x0_lon": [45.0]}), r"target coincides with x = .* \(start 0\): no direction to aim at"),
     (dict(vary={"target_lon": [180.0]}), r"antipodal"),
     (dict(steps=0), r"steps must be a whole number > 0, got 0"),
     (dict(capture_radius=-1.0), r"capture_radius must be >= 0, got -1\.0"),
     (dict(setup=replace(FIG15, h=-0.01)), r"h must be > 0, got -0\.01"),
     (dict(setup=replace(FIG15, method="rk4")), r"setup.method must be one of \('euler', 'heun'\)"),
-    (dict(setup=FIG03), r"setup must be a varp.experiments.SphereSetup"),
+    (dict(setup=FIG03), r"setup must be a varp.mvarp.setups.SphereSetup"),
 ])
-def test_sphere_sweep_bad_input(kwargs, match):
+def test_sphere_batch_bad_input(kwargs, match):
     args = dict(setup=FIG15, vary=None, arrival_radius=0.1, capture_radius=0.2, workers=1, progress=False)
     args.update(kwargs)
     with pytest.raises(ValueError, match=match):
-        sweep.sphere(args.pop("setup"), args.pop("vary"), **args)
+        mc.batch(args.pop("setup"), args.pop("vary"), **args)
 
 
 def test_bad_map_requests():
     with pytest.raises(ValueError, match=r"map 'basin_fig99' is not in data/maps.csv; known: basin_fig08"):
-        sweep.outcome_map("basin_fig99")
+        maps.outcome_map("basin_fig99")
     with pytest.raises(ValueError, match=r"grid_n must be a whole number > 0, got 0"):
-        sweep.outcome_map("basin_fig08", grid_n=0)
+        maps.outcome_map("basin_fig08", grid_n=0)
 
 
 def test_bad_maps_table(tmp_path):
     text = (DATA / "maps.csv").read_text().replace("basin_fig08,kelly,fig08,start_x", "basin_fig08,kelly,fig08,speed", 1)
     (tmp_path / "maps.csv").write_text(text)
     with pytest.raises(ValueError, match=r"map basin_fig08\), column 'x_param': 'speed' is not a column"):
-        sweep.map_rows(tmp_path / "maps.csv")
+        maps.map_rows(tmp_path / "maps.csv")
 
 
 def test_a_diverging_trajectory_is_reported_not_returned_as_nan():
     setup = kelly_setup("fig03", {"h": 5.0, "t_final": 5000})
-    with pytest.raises(ValueError, match=r"sweep.kelly: trajectory 0 .* became non-finite at step \d+"):
-        sweep.kelly(setup, {"start_x": [0.0]}, **RADII, **LOCAL)
+    with pytest.raises(ValueError, match=r"kelly.compiled.batch: trajectory 0 .* became non-finite at step \d+"):
+        kc.batch(setup, {"start_x": [0.0]}, **RADII, **LOCAL)

@@ -1,4 +1,5 @@
-"""What notebook 04 calls: run the S^2 panels of Figures 15-20, draw them, save them, judge the claims.
+"""What notebook 04 calls: run the S^2 panels of Figures 15-20, draw them, save them, judge the claims;
+and the robustness study: how often each claim holds when every parameter is moved by a few percent.
 
 >>> report = SphereReport(experiment="fig15", figures_dir=None)
 >>> report.panels_of("fig15")
@@ -7,19 +8,45 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 
-from . import claims as C
-from .experiments import DATA, SPHERE_TABLE, figure_of, sphere_rows, sphere_setup
-from .io import save_figure
-from .report import FIGURES, ClaimsReport  # noqa: F401  (FIGURES: the committed figures folder)
-from .sphere_analysis import PERTURBED, metrics, perturbation_factors, perturbed_overrides
-from .sphere_plots import sphere_figure
+from .. import claims as C
+from ..io import save_figure
+from ..paths import DATA
+from .figures import sphere_figure
+from .metrics import metrics
+from .setups import SPHERE_TABLE, figure_of, sphere_rows, sphere_setup
 
 SPHERE_CLAIMS = DATA / "sphere_claims.csv"
 
+def perturbation_factors(names, seed: int, spread: float = 0.05) -> dict:
+    """Independent factors U[1 - spread, 1 + spread] for the named parameters (seeded)."""
+    rng = np.random.default_rng(seed)
+    return dict(zip(names, rng.uniform(1.0 - spread, 1.0 + spread, len(names)).tolist()))
 
-class SphereReport(ClaimsReport):
+
+def perturbed_overrides(row: dict, factors: dict) -> dict:
+    """Overrides that multiply a row's values by `factors` (list-valued cells element by element)."""
+    out = {}
+    for name, f in factors.items():
+        value = row[name]
+        if isinstance(value, tuple):
+            if value:
+                out[name] = " ".join(repr(v * f) for v in value)
+        else:
+            out[name] = value * f
+    return out
+
+
+#: Parameters scaled in the robustness study of notebook 04: every value of a row that is a
+#: magnitude, a length, a speed or an angle (positions by their longitude), each by its own factor.
+PERTURBED = ("alpha", "mu", "speed0", "aim0", "Ca_T", "la_T", "Cr_T", "lr_T", "Cr_O", "lr_O",
+             "target_lon", "obstacle_lon")
+
+
+
+class SphereReport(C.ClaimsReport):
     """The S^2 experiments of one notebook run.
 
     Parameters
@@ -72,7 +99,9 @@ class SphereReport(ClaimsReport):
         text = f"({panel[-1]}) " if panel[-1].isalpha() else ""
         text += f"α = {r['alpha']:g}, C_a = {r['Ca_T']:g}, {r['steps']} steps"
         if r["Cr_O"]:
-            text += f"\nC_r^O = {' '.join(f'{v:g}' for v in r['Cr_O'])}, ℓ_r^O = {' '.join(f'{v:g}' for v in r['lr_O'])}"
+            Cr = " ".join(f"{v:g}" for v in r["Cr_O"])
+            lr = " ".join(f"{v:g}" for v in r["lr_O"])
+            text += f"\nC_r^O = {Cr}, ℓ_r^O = {lr}"
         return text
 
     def show(self, figure: str):

@@ -1,0 +1,87 @@
+"""The house rules of `varp/`, checked: the equation index names real functions, one room per
+concern, and notebooks that hold the story rather than the code."""
+
+import ast
+import importlib
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+import varp
+
+ROOT = Path(__file__).resolve().parents[1]
+MODULES = sorted((ROOT / "varp").rglob("*.py"))
+INDEX = re.findall(r"^    (eqs? [\d\-]+)\s+(varp\.[\w.]+)\b.*$", varp.__doc__, flags=re.M)
+
+
+def resolve(dotted: str):
+    """The object a dotted name names: the longest importable module, then attributes."""
+    parts = dotted.split(".")
+    for k in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:k]))
+        except ModuleNotFoundError:
+            continue
+        for attr in parts[k:]:
+            obj = getattr(obj, attr)
+        return obj
+    raise ImportError(dotted)
+
+
+def equations(label: str) -> set:
+    """'eq 5' -> {5}; 'eq 20-23' -> {20, 21, 22, 23}."""
+    numbers = [int(n) for n in re.findall(r"\d+", label)]
+    return set(range(numbers[0], numbers[-1] + 1))
+
+
+@pytest.mark.parametrize("label, name", INDEX)
+def test_every_name_of_the_equation_index_exists_and_cites_its_equation(label, name):
+    obj = resolve(name)
+    doc = obj.__doc__ or ""
+    module_doc = importlib.import_module(obj.__module__).__doc__ or "" if hasattr(obj, "__module__") else ""
+    cited = {int(n) for n in re.findall(r"\beqs? (\d+)", doc + module_doc)}
+    cited |= {n for a, b in re.findall(r"\beqs? (\d+)-(\d+)", doc + module_doc)
+              for n in range(int(a), int(b) + 1)}
+    assert equations(label) & cited, f"{name}'s docstrings do not cite {label}"
+
+
+def test_the_index_covers_the_equations_the_code_implements():
+    covered = set().union(*(equations(label) for label, _ in INDEX))
+    assert {1, 2, 4, 5, 7, 20, 21, 22, 23, 29, 30, 31, 32, 40, 42, 52, 53} <= covered
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_no_module_is_over_500_lines_and_only_figures_import_matplotlib(path):
+    text = path.read_text()
+    assert len(text.splitlines()) <= 500
+    imports = [n for n in ast.walk(ast.parse(text)) if isinstance(n, (ast.Import, ast.ImportFrom))]
+    names = [a.name for n in imports if isinstance(n, ast.Import) for a in n.names]
+    names += [n.module or "" for n in imports if isinstance(n, ast.ImportFrom)]
+    if path.name != "figures.py":
+        assert not [n for n in names if n.split(".")[0] == "matplotlib"]
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_imports_are_at_the_top_except_optional_heavy_ones(path):
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            for inner in ast.walk(node):
+                if isinstance(inner, ast.Import):
+                    modules = [a.name for a in inner.names]
+                elif isinstance(inner, ast.ImportFrom):
+                    modules = [inner.module or ""]
+                else:
+                    continue
+                assert all(m.split(".")[0] in ("tqdm", "distributed") for m in modules), \
+                    f"{path.name}:{inner.lineno} imports {modules} inside {node.name}"
+
+
+@pytest.mark.parametrize("path", sorted((ROOT / "notebooks").glob("*.ipynb")), ids=lambda p: p.name)
+def test_notebook_code_cells_are_short(path):
+    for cell in json.loads(path.read_text())["cells"]:
+        if cell["cell_type"] != "code" or "parameters" in cell["metadata"].get("tags", []):
+            continue
+        assert len("".join(cell["source"]).splitlines()) <= 25, "".join(cell["source"])[:200]

@@ -1,0 +1,172 @@
+"""The unit sphere S^n with the operators of eq 53, and latitude-longitude coordinates on S^2.
+
+Eq 53's formulas are rewritten where they lose accuracy:
+
+    d(x, y)    = 2 atan2(|x - y|, |x + y|)        instead of arccos(x.y), which loses ~1e-8 near d = 0
+    log_x(y)   = d(x, y) w / |w|,  w = (y - x) - (x.(y - x)) x     (= (I - x x^T) y, without cancellation)
+    P^{x->y}(v) = v - (x + y) (y.v) / (1 + x.y)                   (eq 53 as printed)
+
+>>> S2 = Sphere(2)
+>>> x, y = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+>>> round(float(S2.dist(x, y)), 12) == round(np.pi / 2, 12)
+True
+>>> np.allclose(S2.exp(x, S2.log(x, y)), y)
+True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._checks import finite_vector, positive
+from .base import Manifold, _dot, _finite_points, _norm
+
+
+class Sphere(Manifold):
+    """The unit sphere S^n = {x in R^(n+1) : |x| = 1}; `Sphere(2)` is the paper's S^2 (eq 53).
+
+    Parameters
+    ----------
+    n : int
+        Intrinsic dimension (n >= 1); points have n + 1 coordinates.
+    point_tol : float
+        A point is on the sphere when | |x| - 1 | <= point_tol.
+    antipodal_tol : float
+        log and transport refuse a pair x, y with |x + y| < antipodal_tol: at the antipode the
+        geodesic, hence log and P, is not unique, and near it their direction is ill-conditioned
+        (relative error ~ 1e-16 / |x + y|).
+
+    >>> S2 = Sphere(2)
+    >>> x = np.array([0.0, 0.0, 1.0])
+    >>> S2.transport(x, x, np.array([1.0, 0.0, 0.0])).tolist()
+    [1.0, 0.0, 0.0]
+    """
+
+    def __init__(self, n: int = 2, point_tol: float = 1e-9, antipodal_tol: float = 1e-6):
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+            raise ValueError(f"Sphere dimension n must be a whole number >= 1, got {n!r}")
+        self.dim = int(n)
+        self.ambient_dim = int(n) + 1
+        self.point_tol = positive("point_tol", point_tol)
+        self.antipodal_tol = positive("antipodal_tol", antipodal_tol)
+
+    def __repr__(self) -> str:
+        return f"Sphere({self.dim})"
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, Sphere) and other.dim == self.dim
+
+    def __hash__(self) -> int:
+        return hash(("Sphere", self.dim))
+
+    def check_point(self, name: str, x) -> np.ndarray:
+        x = finite_vector(name, x, dim=self.ambient_dim)
+        r = float(np.linalg.norm(x))
+        if abs(r - 1.0) > self.point_tol:
+            raise ValueError(f"{name} = {x.tolist()!r} is not on {self!r}: its norm is {r!r}, "
+                             f"not 1 to within {self.point_tol:g}")
+        return x
+
+    def _on(self, verb: str, name: str, x) -> np.ndarray:
+        """`x` (one point or an array of points) as floats, if every point is on the sphere."""
+        x = _finite_points(self, verb, name, x)
+        r = _norm(x)
+        off = np.abs(r - 1.0)
+        if (off > self.point_tol).any():
+            i = np.unravel_index(int(np.argmax(off)), off.shape)[:-1]
+            raise ValueError(f"{self!r}.{verb}: {name} = {x[i].tolist()!r} is not on the sphere: its "
+                             f"norm is {float(r[i][0])!r}, not 1 to within {self.point_tol:g}")
+        return x
+
+    def _tangent_at(self, verb: str, name: str, x, v) -> np.ndarray:
+        """`v` as floats, if it is tangent at x (|x.v| within point_tol of 0, relative to |v| > 1)."""
+        v = _finite_points(self, verb, name, v)
+        normal = np.abs(_dot(x, v))
+        scale = np.maximum(1.0, _norm(v))
+        if (normal > self.point_tol * scale).any():
+            ratio = normal / scale
+            i = np.unravel_index(int(np.argmax(ratio)), ratio.shape)[:-1]
+            vi = np.broadcast_to(v, ratio.shape[:-1] + v.shape[-1:])[i]
+            raise ValueError(f"{self!r}.{verb}: {name} = {vi.tolist()!r} is not tangent at x: its "
+                             f"component along x is {float(normal[i][0]):.3g}, more than "
+                             f"{self.point_tol:g}")
+        return v
+
+    def _refuse_antipodal(self, verb: str, x, y, s):
+        if (s < self.antipodal_tol).any():
+            i = np.unravel_index(int(np.argmin(s)), s.shape)[:-1]
+            shape = np.broadcast_shapes(np.shape(x), np.shape(y))
+            xi = np.broadcast_to(x, shape)[i]
+            yi = np.broadcast_to(y, shape)[i]
+            raise ValueError(f"{self!r}.{verb} is undefined for antipodal points: x = {xi.tolist()!r} and "
+                             f"y = {yi.tolist()!r} have |x + y| = {float(s[i][0]):.3g} < {self.antipodal_tol:g}, "
+                             "so the geodesic joining them is not unique")
+
+    def exp(self, x, v):
+        """exp_x(v) = x cos|v| + (v / |v|) sin|v|, and x for v = 0 (eq 53)."""
+        x = self._on("exp", "x", x)
+        v = self._tangent_at("exp", "v", x, v)
+        t = _norm(v)
+        safe = np.where(t > 0.0, t, 1.0)
+        sinc = np.where(t > 0.0, np.sin(safe) / safe, 1.0)
+        return x * np.cos(t) + v * sinc
+
+    def dist(self, x, y):
+        """d(x, y) = 2 atan2(|x - y|, |x + y|): eq 53's arccos(x.y), accurate also near 0 and pi."""
+        x = self._on("dist", "x", x)
+        y = self._on("dist", "y", y)
+        return 2.0 * np.arctan2(_norm(y - x), _norm(y + x))[..., 0]
+
+    def log(self, x, y):
+        """log_x(y) = d(x, y) / sin d(x, y) (I - x x^T) y (eq 53), as d w/|w| with w = (I - x x^T)(y - x)."""
+        x = self._on("log", "x", x)
+        y = self._on("log", "y", y)
+        diff = y - x
+        s = _norm(y + x)
+        self._refuse_antipodal("log", x, y, s)
+        w = diff - _dot(x, diff) * x   # (I - x x^T) y = (I - x x^T)(y - x) for |x| = 1, no cancellation
+        nw = _norm(w)
+        d = 2.0 * np.arctan2(_norm(diff), s)
+        return np.where(nw > 0.0, d / np.where(nw > 0.0, nw, 1.0), 0.0) * w
+
+    def transport(self, x, y, v):
+        """P^{x->y}(v) = [I - (y + x) y^T / (1 + x^T y)] v (eq 53); x, y must not be antipodal."""
+        x = self._on("transport", "x", x)
+        y = self._on("transport", "y", y)
+        v = self._tangent_at("transport", "v", x, v)
+        s = _norm(y + x)
+        self._refuse_antipodal("transport", x, y, s)
+        return v - (x + y) * (_dot(y, v) / (1.0 + _dot(x, y)))
+
+    def project(self, x, w):
+        """(I - x x^T) w, the tangent part of w at x."""
+        x = self._on("project", "x", x)
+        w = _finite_points(self, "project", "w", w)
+        return w - _dot(x, w) * x
+
+    def quarter_turn(self, x, w):
+        """On S^2: x cross w, w turned counter-clockwise (seen from outside) by 90 degrees."""
+        if self.dim != 2:
+            return super().quarter_turn(x, w)
+        return np.cross(np.asarray(x, dtype=float), np.asarray(w, dtype=float))
+
+
+def latlon_to_point(lat_deg, lon_deg) -> np.ndarray:
+    """The point of S^2 at latitude/longitude (degrees): (cos lat cos lon, cos lat sin lon, sin lat).
+
+    Vectorised: arrays of latitudes and longitudes give an array of shape (..., 3).
+
+    >>> latlon_to_point(0.0, 0.0).tolist()
+    [1.0, 0.0, 0.0]
+    """
+    lat = np.radians(np.asarray(lat_deg, dtype=float))
+    lon = np.radians(np.asarray(lon_deg, dtype=float))
+    return np.stack([np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)], axis=-1)
+
+
+def point_to_latlon(x) -> tuple[np.ndarray, np.ndarray]:
+    """Latitude and longitude (degrees, longitude in (-180, 180]) of points x of S^2 (shape (..., 3))."""
+    x = np.asarray(x, dtype=float)
+    lat = np.degrees(np.arctan2(x[..., 2], np.hypot(x[..., 0], x[..., 1])))
+    lon = np.degrees(np.arctan2(x[..., 1], x[..., 0]))
+    return lat, lon

@@ -1,0 +1,118 @@
+"""The S^2 experiments of Figures 15-20 as rows of `data/sphere_experiments.csv` (one row per panel),
+turned into ready-to-run set-ups.
+
+`sphere_setup("fig15a")` reads row fig15a, applies any overrides and returns a `SphereSetup`: the
+manifold, the sources, the initial state x^0, v^0, with `.simulate()` to run it (eq 52). Positions are
+given in degrees of latitude and longitude; v^0 by its speed and its angle from the direction of the
+target (`varp.manifolds.aimed_velocity`).
+
+>>> setup = sphere_setup("fig20a")
+>>> setup.figure, len(setup.obstacles)
+('fig20', 3)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .._checks import positive_int
+from ..manifolds import Sphere, aimed_velocity, latlon_to_point
+from ..paths import DATA
+from ..potentials import Source
+from ..tables import pick, read_table, spread, with_overrides
+from . import model
+
+SPHERE_TABLE = DATA / "sphere_experiments.csv"
+SPHERE_SCHEMA = {
+    "alpha": "float", "mu": "float",          # self-propulsion alpha and friction mu (eq 43)
+    "steps": "int", "h": "float",             # number of steps and step size of eq 52
+    "x0_lat": "float", "x0_lon": "float",     # start x^0 (degrees of latitude, longitude)
+    "speed0": "float", "aim0": "float",       # |v^0| and its angle (degrees, counter-clockwise seen
+                                              # from outside) from the direction of the target
+    "target_lat": "float", "target_lon": "float",
+    "Ca_T": "float", "la_T": "float", "Cr_T": "float", "lr_T": "float",
+    "obstacle_lat": "floats", "obstacle_lon": "floats",
+    "Ca_O": "floats", "Cr_O": "floats", "lr_O": "floats",  # one value for all obstacles, or one each
+}
+
+
+@dataclass(frozen=True)
+class SphereSetup:
+    """An S^2 M-VARP experiment ready to run (Figures 15-20): the manifold, sources, initial state."""
+
+    panel: str
+    row: dict
+    manifold: object
+    target: Source
+    obstacles: tuple
+    x0: tuple
+    v0: tuple
+    alpha: float
+    mu: float
+    steps: int
+    h: float
+    overrides: dict = field(default_factory=dict)
+    method: str = "euler"
+
+    @property
+    def sources(self) -> tuple:
+        return (self.target, *self.obstacles)
+
+    @property
+    def figure(self) -> str:
+        """The figure a panel belongs to: fig15a -> fig15."""
+        return figure_of(self.panel)
+
+    def simulate(self):
+        """Run `varp.mvarp.model.simulate` (eq 52) on this set-up."""
+        kwargs = {} if self.method == "euler" else {"method": self.method}
+        return model.simulate(self.manifold, self.sources, self.x0, self.v0, self.alpha, self.mu,
+                              self.steps, self.h, **kwargs)
+
+
+def figure_of(panel: str) -> str:
+    """fig15a -> fig15, fig16 -> fig16."""
+    return panel[:-1] if panel[-1].isalpha() and panel[-2].isdigit() else panel
+
+
+def sphere_rows(path=SPHERE_TABLE) -> dict:
+    """All rows of the sphere table, checked."""
+    return read_table(path, SPHERE_SCHEMA, id_column="panel")
+
+
+def sphere_setup(panel: str, overrides: dict | None = None, path=SPHERE_TABLE,
+                 method: str = "euler") -> SphereSetup:
+    """Build the set-up of one row (one panel) of `data/sphere_experiments.csv`.
+
+    Positions are given in degrees of latitude and longitude; v^0 by its speed and its angle from
+    the direction of the target. Every value is checked before anything runs.
+    """
+    row = pick(sphere_rows(path), panel, path)
+    row, applied = with_overrides(row, SPHERE_SCHEMA, overrides or {}, panel)
+    where = f"{path} (panel {panel})"
+    S2 = Sphere(2)
+    q = latlon_to_point(row["target_lat"], row["target_lon"])
+    target = Source(tuple(q), Ca=row["Ca_T"], la=row["la_T"], Cr=row["Cr_T"], lr=row["lr_T"])
+    n = len(row["obstacle_lat"])
+    if len(row["obstacle_lon"]) != n:
+        raise ValueError(f"{where}: obstacle_lat has {n} values but obstacle_lon has "
+                         f"{len(row['obstacle_lon'])}")
+    Ca = spread(row["Ca_O"] or (0.0,), n, "Ca_O", where) if n else ()
+    Cr = spread(row["Cr_O"], n, "Cr_O", where) if n else ()
+    lr = spread(row["lr_O"], n, "lr_O", where) if n else ()
+    obstacles = tuple(Source(tuple(latlon_to_point(a, b)), Ca=ca, la=1.0, Cr=c, lr=length)
+                      for a, b, ca, c, length in zip(row["obstacle_lat"], row["obstacle_lon"], Ca, Cr, lr))
+    x0 = latlon_to_point(row["x0_lat"], row["x0_lon"])
+    try:
+        v0 = aimed_velocity(S2, x0, q, row["speed0"], row["aim0"])
+    except ValueError as err:  # v(0) is aimed relative to the direction of the target
+        raise ValueError(f"{where}: the target (target_lat, target_lon) = ({row['target_lat']!r}, "
+                         f"{row['target_lon']!r}) is antipodal to the start (x0_lat, x0_lon) = "
+                         f"({row['x0_lat']!r}, {row['x0_lon']!r}): {err}") from None
+    setup = SphereSetup(panel=panel, row=row, manifold=S2, target=target, obstacles=obstacles,
+                        x0=tuple(x0), v0=tuple(v0), alpha=row["alpha"], mu=row["mu"],
+                        steps=row["steps"], h=row["h"], overrides=applied, method=method)
+    # One step checks every value exactly as the full run will (points, tangency, antipodes, ...).
+    positive_int("steps", setup.steps)
+    model.simulate(S2, setup.sources, setup.x0, setup.v0, setup.alpha, setup.mu, 1, setup.h)
+    return setup

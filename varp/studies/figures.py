@@ -1,0 +1,167 @@
+"""Figures of the studies beyond the paper (notebooks 05-06): one function per figure, each taking
+the study's results and returning a matplotlib `Figure`.
+
+    convergence(...)     global error against h for forward Euler, RK4 and the geodesic Heun step
+    loop_radius(...)     the loop radius round the target against h, on S^2 and in the plane
+    basin(m, title)      a Kelly map of start points: outcome and arrival time
+    regimes(m, ...)      an S^2 map over (alpha, C_a): regime and how far from the target it ends
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
+from matplotlib.ticker import NullFormatter
+
+from ..kelly import compiled as kelly_compiled
+
+#: The colour of each outcome of a map.
+COLOURS = {"reached": "#66bb6a", "trapped": "#ffa726", "collided": "#263238",
+           "reaches": "#66bb6a", "orbits": "#42a5f5", "wanders": "#ffa726"}
+_STYLES = {"euler": ("o-", "forward Euler"), "rk4": ("s--", "RK4"), "heun": ("s--", "geodesic Heun")}
+
+
+def percent(x: float) -> str:
+    """A share for a legend: whole percent, one decimal below 1 %."""
+    return f"{100 * x:.1f} %" if 0 < x < 0.01 else f"{100 * x:.0f} %"
+
+
+def convergence(kelly_conv, sphere_conv, order, sphere_info: dict, error_floor: float) -> Figure:
+    """Global error against h (log-log): the Kelly robot (left) and S^2 (right).
+
+    `kelly_conv`, `sphere_conv` are tables of `varp.studies.integrators.kelly_convergence` and
+    `sphere_convergence` (concatenated over experiments), `order` their `orders`, `sphere_info`
+    {panel: info} the S^2 runs' second return values (with the compiled Euler check at tiny h).
+    Errors at or below `error_floor` are the references' own and are not drawn.
+    """
+    fig = Figure(figsize=(11, 4.4), layout="constrained")
+    axes = fig.subplots(1, 2)
+    for ax, conv, model, unit in ((axes[0], kelly_conv, "kelly", "m"), (axes[1], sphere_conv, "sphere", "rad")):
+        for k, ((exp, method), g) in enumerate(conv.groupby(["experiment", "method"], sort=False)):
+            p = order[(order.experiment == exp) & (order.method == method)]["order"].iloc[0]
+            marker, name = _STYLES[method]
+            g = g[g["error"] > error_floor]
+            ax.loglog(g["h"], g["error"], marker, color=f"C{list(conv.experiment.unique()).index(exp)}",
+                      label=f"{exp}, {name}: order {p:g}")
+        if model == "sphere":
+            for panel, info in sphere_info.items():
+                hs = sorted(info["euler_check"])
+                ax.loglog(hs, [info["euler_check"][h] for h in hs], "o:", mfc="none",
+                          color=f"C{list(sphere_info).index(panel)}", label=f"{panel}, Euler at tiny h (compiled)")
+        ax.axvline(0.01, color="0.6", lw=0.8, ls=":")
+        ticks = sorted(set(conv["h"]) | (set(h for i in sphere_info.values() for h in i["euler_check"])
+                                         if model == "sphere" else set()))
+        ax.set_xticks(ticks, [f"{h:g}" for h in ticks], rotation=45, fontsize=8)
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel("step h")
+        ax.set_ylabel(f"global error at t_f ({unit})")
+        ax.grid(True, which="major", alpha=0.3)
+        ax.legend(fontsize=7.5, loc="lower right")
+    axes[0].set_title("Kelly robot: eqs 29-32 and RK4 against solve_ivp (DOP853)", fontsize=10)
+    axes[1].set_title("S²: eq 52 and geodesic Heun against Heun at h = 1e-5", fontsize=10)
+    fig.suptitle("Forward Euler's global error (the paper's h = 0.01 dotted)")
+    return fig
+
+
+def loop_radius(loops, panels, kelly_experiments, loop_h) -> Figure:
+    """Loop radius round the target against h: S^2 panels (left, eq 52 and Heun) and Kelly
+    experiments (right, forward Euler and RK4). `loops` has columns model, experiment, method, h,
+    'orbit radius'."""
+    fig = Figure(figsize=(11, 4.2), layout="constrained")
+    axes = fig.subplots(1, 2)
+    for ax, model, exps, unit, names in ((axes[0], "sphere", panels, "rad", {"euler": "eq 52", "heun": "Heun"}),
+                                         (axes[1], "kelly", kelly_experiments, "m",
+                                          {"euler": "forward Euler", "rk4": "RK4"})):
+        for k, e in enumerate(exps):
+            for method, style in zip(names, ("o-", "s--")):
+                g = loops[(loops.model == model) & (loops.experiment == e) & (loops.method == method)]
+                ax.semilogx(g["h"], g["orbit radius"], style, color=f"C{k}", label=f"{e}, {names[method]}")
+        ax.axvline(0.01, color="0.6", lw=0.8, ls=":")
+        ax.set_xticks(loop_h, [f"{h:g}" for h in loop_h])
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel("step h")
+        ax.set_ylabel(f"loop radius round the target ({unit})")
+        ax.set_ylim(bottom=0)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7.5, ncol=2)
+    axes[0].set_title("S²: median distance to the target after capture", fontsize=10)
+    axes[1].set_title("Kelly robot: mean distance over the last 50 s", fontsize=10)
+    fig.suptitle("Loop radius against the step size (the paper's h = 0.01 dotted)")
+    return fig
+
+
+def _outcome_image(ax, m, extent, **kwargs) -> None:
+    """A map's outcomes as coloured cells, with a legend entry per outcome and its share."""
+    cmap = ListedColormap([COLOURS[c] for c in m.categories])
+    ax.imshow(m.codes(), origin="lower", extent=extent, cmap=cmap, vmin=-0.5,
+              vmax=len(m.categories) - 0.5, interpolation="nearest", **kwargs)
+    counts = m.counts().set_index("outcome")["share"]
+    for c in m.categories:
+        ax.plot([], [], "s", color=COLOURS[c], ms=9, label=f"{c} ({percent(counts[c])})")
+
+
+def basin(m, title: str) -> Figure:
+    """Outcome and arrival-time maps of a Kelly basin (`varp.studies.maps.OutcomeMap`), with the
+    obstacles, the target and the figure's own run."""
+    setup, row = m.setup, m.row
+    extent = (row["x_min"], row["x_max"], row["y_min"], row["y_max"])
+    run = kelly_compiled.trajectory(setup)
+    fig = Figure(figsize=(12, 5.4), layout="constrained")
+    axes = fig.subplots(1, 2)
+    _outcome_image(axes[0], m, extent)
+    arrival = m.table["arrival_time"].to_numpy().reshape(m.shape)
+    im = axes[1].imshow(np.ma.masked_invalid(arrival), origin="lower", extent=extent, cmap="viridis",
+                        interpolation="nearest")
+    axes[1].set_facecolor("0.85")
+    fig.colorbar(im, ax=axes[1], label="arrival time (s); grey: never arrives")
+    for ax in axes:
+        for o in setup.obstacles:
+            ax.add_patch(Circle(o.position, o.lr, fill=False, ec="white", lw=1.0, ls="--"))
+            ax.add_patch(Circle(o.position, row["collision_radius"], fc="white", ec="black", lw=0.8))
+        ax.plot(run["x"], run["y"], "-", color="#d32f2f", lw=0.6, alpha=0.8)
+        ax.plot(*setup.target.position, "*", color="#1565c0", ms=16, mec="white", label="target")
+        ax.plot(*setup.start, "^", color="#d32f2f", ms=10, mec="white", label="the figure's start")
+        ax.set_xlim(extent[:2])
+        ax.set_ylim(extent[2:])
+        ax.set_aspect("equal")
+        ax.set_xlabel("start x (m)")
+        ax.set_ylabel("start y (m)")
+    axes[0].legend(loc="upper left", fontsize=8, framealpha=0.9)
+    axes[0].set_title("outcome from each start (dashed: obstacles' l_r)", fontsize=10)
+    axes[1].set_title("arrival time", fontsize=10)
+    fig.suptitle(f"{title}: {m.shape[0]} x {m.shape[1]} starts, t_f = {setup.t_final:g} s")
+    return fig
+
+
+def regimes(m, other, other_name, panels, rows: dict) -> Figure:
+    """Regimes of an S^2 map over (alpha, C_a), with the figures' panels and, when `other` (the same
+    map under another scheme) is given, its boundaries; and the median distance to the target."""
+    row = m.row
+    extent = (row["x_min"], row["x_max"], row["y_min"], row["y_max"])
+    fig = Figure(figsize=(12, 5), layout="constrained")
+    axes = fig.subplots(1, 2)
+    _outcome_image(axes[0], m, extent, aspect="auto")
+    if other is not None:
+        for c in ("reaches", "wanders"):
+            axes[0].contour(other.x, other.y, (other.labels == c).astype(float), levels=[0.5],
+                            colors="black", linewidths=1.0, linestyles="--")
+        axes[0].plot([], [], "k--", lw=1.0, label=f"boundaries under {other_name}")
+    med = m.table["median_distance_second_half"].to_numpy().reshape(m.shape)
+    im = axes[1].imshow(med, origin="lower", extent=extent, cmap="magma", aspect="auto",
+                        interpolation="nearest")
+    fig.colorbar(im, ax=axes[1], label="median distance to the target, second half (rad)")
+    for ax in axes:
+        for p in panels:
+            a, c = rows[p]["alpha"], rows[p]["Ca_T"]
+            ax.plot(a, c, "o", color="white", mec="black", ms=7)
+            ax.annotate(p[3:], (a, c), xytext=(5, 4), textcoords="offset points", fontsize=9,
+                        color="black" if ax is axes[0] else "white")
+        ax.set_xlabel("self-propulsion alpha")
+        ax.set_ylabel("target's attraction C_a")
+    axes[0].legend(loc="upper left", fontsize=8, framealpha=0.9)
+    axes[0].set_title("regime after 5000 steps of eq 52 (h = 0.01)", fontsize=10)
+    axes[1].set_title("how far from the target it ends up", fontsize=10)
+    fig.suptitle(f"S²-VARP, Figures 15-16: {m.shape[0]} x {m.shape[1]} values of (alpha, C_a)")
+    return fig

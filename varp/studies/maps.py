@@ -1,0 +1,232 @@
+"""Maps instead of single runs (notebook 06): a grid of batches over two columns of an experiment
+table, every cell classified by its outcome.
+
+Each map is a row of `data/maps.csv`: the experiment it starts from, the two columns it varies, their
+ranges, the grid size (full size for `make figures`, a smaller one in CI) and the radii that decide
+an outcome, each with its reason. `outcome_map(name)` runs it on `varp.kelly.compiled.batch` or
+`varp.mvarp.compiled.batch` and returns an `OutcomeMap`.
+
+    Kelly maps (start points)      reached / trapped (timed out: never within the arrival radius) / collided
+    S^2 maps (alpha, C_a, ...)     reaches / orbits / wanders / collided (`classify_sphere`)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .._checks import positive_int
+from ..kelly import compiled as kelly_compiled
+from ..kelly.metrics import lateral_deviation
+from ..kelly.setups import kelly_setup
+from ..mvarp import compiled as sphere_compiled
+from ..mvarp.setups import sphere_setup
+from ..paths import DATA
+from ..tables import read_table
+
+MAPS_SCHEMA = {
+    "model": "str",            # kelly (start points) or sphere (parameters)
+    "experiment": "str",       # the row of the experiment table the map starts from
+    "x_param": "str", "y_param": "str",   # the two varied columns (VARY of the compiled modules)
+    "x_min": "float", "x_max": "float", "y_min": "float", "y_max": "float",   # the map's extent
+    "grid_n": "int",           # cells per side for `make figures` (the full-size map)
+    "ci_grid_n": "int",        # cells per side when the notebook runs in CI
+    "aim_offset_deg": "floats",   # Kelly: theta(0) = bearing of the target from the start + this
+    "steps": "floats",         # sphere: steps per run (empty: the experiment's)
+    "arrival_radius": "float", # reached: within this distance of the target (m or rad)
+    "collision_radius": "float",  # collided: within this distance of an obstacle (m or rad)
+    "capture_radius": "floats",   # sphere: 'reaches' also needs to be held within this to the end
+    "far_radius": "floats",    # sphere: 'wanders' if the median distance over the second half exceeds this
+}
+MAPS_DESCRIPTIVE = ("model", "experiment", "x_param", "y_param")
+KELLY_CATEGORIES = ("reached", "trapped", "collided")
+SPHERE_CATEGORIES = ("reaches", "orbits", "wanders", "collided")
+
+
+def map_rows(path=None) -> dict:
+    """The rows of `data/maps.csv`, checked (provenance included)."""
+    path = DATA / "maps.csv" if path is None else path
+    rows = read_table(path, MAPS_SCHEMA, id_column="map", descriptive=MAPS_DESCRIPTIVE)
+    for name, row in rows.items():
+        where = f"{path} (map {name})"
+        allowed = {"kelly": kelly_compiled.VARY, "sphere": sphere_compiled.VARY}.get(row["model"])
+        if allowed is None:
+            raise ValueError(f"{where}, column 'model': {row['model']!r} is not kelly or sphere")
+        for axis in ("x_param", "y_param"):
+            if row[axis] not in allowed:
+                raise ValueError(f"{where}, column {axis!r}: {row[axis]!r} is not a column a "
+                                 f"{row['model']} sweep can vary; known: {', '.join(allowed)}")
+        for lo, hi in (("x_min", "x_max"), ("y_min", "y_max")):
+            if not row[lo] < row[hi]:
+                raise ValueError(f"{where}: {lo} = {row[lo]!r} must be below {hi} = {row[hi]!r}")
+        for col in ("grid_n", "ci_grid_n"):
+            positive_int(f"{where}, column {col!r}", row[col])
+    return rows
+
+
+def map_axes(row: dict, grid_n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The cell centres along x and y: grid_n equal cells spanning [x_min, x_max] x [y_min, y_max]."""
+    grid_n = positive_int("grid_n", grid_n)
+    k = (np.arange(grid_n) + 0.5) / grid_n
+    return (row["x_min"] + k * (row["x_max"] - row["x_min"]),
+            row["y_min"] + k * (row["y_max"] - row["y_min"]))
+
+
+def classify_kelly(table) -> np.ndarray:
+    """reached / trapped (timed out: never within the arrival radius by t_final) / collided."""
+    return np.where(table["outcome"] == "timed_out", "trapped", table["outcome"]).astype(object)
+
+
+def classify_sphere(table, capture_radius: float, far_radius: float) -> np.ndarray:
+    """The regimes of Figs 15-16 from batch summaries (as data/sphere_claims.csv reads them):
+
+    reaches   came within the arrival radius and was then held within `capture_radius` to the end
+    wanders   not that, and the median distance to the target over the second half > `far_radius`
+    orbits    neither: stays round the target without being captured
+    collided  came within the collision radius of an obstacle
+    """
+    reaches = (table["arrival_step"].notna() & table["capture_step"].notna()).to_numpy()
+    far = (table["median_distance_second_half"] > far_radius).to_numpy()
+    label = np.where(reaches, "reaches", np.where(far, "wanders", "orbits")).astype(object)
+    label[(table["outcome"] == "collided").to_numpy()] = "collided"
+    return label
+
+
+class OutcomeMap:
+    """A map of outcomes: `labels[iy, ix]` is the outcome of the batch at (x[ix], y[iy]).
+
+    Attributes: name, row (of data/maps.csv), setup (the experiment), x, y (cell centres),
+    x_param, y_param, labels, categories, table (the batch's summary rows, row-major over (y, x)).
+    """
+
+    def __init__(self, name, row, setup, x, y, labels, categories, table):
+        self.name, self.row, self.setup = name, row, setup
+        self.x, self.y = x, y
+        self.x_param, self.y_param = row["x_param"], row["y_param"]
+        self.labels = labels
+        self.categories = categories
+        self.table = table
+
+    @property
+    def shape(self) -> tuple:
+        return self.labels.shape
+
+    def counts(self):
+        """Cells and share of the map per category."""
+        n = self.labels.size
+        cells = [int(np.count_nonzero(self.labels == c)) for c in self.categories]
+        return pd.DataFrame({"outcome": self.categories, "cells": cells,
+                             "share": [round(c / n, 3) for c in cells]})
+
+    def codes(self) -> np.ndarray:
+        """labels as integer codes (index in `categories`), for colouring."""
+        out = np.full(self.labels.shape, -1, dtype=int)
+        for k, c in enumerate(self.categories):
+            out[self.labels == c] = k
+        return out
+
+    def label_at(self, x: float, y: float) -> str:
+        """The outcome of the cell holding (x, y) (the nearest cell centre)."""
+        ix = int(np.argmin(np.abs(self.x - x)))
+        iy = int(np.argmin(np.abs(self.y - y)))
+        return str(self.labels[iy, ix])
+
+    def share_near(self, x: float, y: float, rx: float, ry: float | None = None) -> tuple[str, float, int]:
+        """(outcome at (x, y), share of the cells within the ellipse of half-axes rx, ry round it that
+        have the same outcome, how many cells that is): how typical the point's outcome is nearby."""
+        ry = rx if ry is None else ry
+        X, Y = np.meshgrid(self.x, self.y)
+        inside = ((X - x) / rx) ** 2 + ((Y - y) / ry) ** 2 <= 1.0
+        label = self.label_at(x, y)
+        n = int(inside.sum())
+        return label, (float(np.mean(self.labels[inside] == label)) if n else float("nan")), n
+
+
+def outcome_map(name: str, grid_n: int | None = None, full_size: bool = False, method: str | None = None,
+                *, client=None, workers: int = 2, chunk_size: int | None = None,
+                progress: bool | None = None, path=None) -> OutcomeMap:
+    """Run the map `name` of data/maps.csv: a grid_n x grid_n batch, every cell classified.
+
+    Parameters
+    ----------
+    name : str
+        A row of data/maps.csv ("basin_fig08", "basin_fig09", "sphere_alpha_Ca").
+    grid_n : int, optional
+        Cells per side; default the row's ci_grid_n, or its grid_n when `full_size`.
+    method : str, optional
+        The integrator (default the experiment's: forward Euler; "rk4" or "heun" to compare).
+    client, workers, chunk_size, progress
+        As in `varp.kelly.compiled.batch`.
+    """
+    rows = map_rows(path)
+    if name not in rows:
+        raise ValueError(f"map {name!r} is not in data/maps.csv; known: {', '.join(rows)}")
+    row = rows[name]
+    n = row["grid_n"] if full_size else row["ci_grid_n"]
+    n = n if grid_n is None else positive_int("grid_n", grid_n)
+    xs, ys = map_axes(row, n)
+    X, Y = np.meshgrid(xs, ys)
+    vary = {row["x_param"]: X.ravel(), row["y_param"]: Y.ravel()}
+    options = dict(client=client, workers=workers, chunk_size=chunk_size, progress=progress)
+    if row["model"] == "kelly":
+        setup = kelly_setup(row["experiment"], method=method or "euler")
+        if row["aim_offset_deg"] and "theta0_deg" not in vary:
+            tx = vary.get("target_x", setup.target.position[0])
+            ty = vary.get("target_y", setup.target.position[1])
+            sx = vary.get("start_x", setup.start[0])
+            sy = vary.get("start_y", setup.start[1])
+            bearing = np.degrees(np.arctan2(ty - sy, tx - sx))
+            vary["theta0_deg"] = np.broadcast_to(bearing + row["aim_offset_deg"][0], X.size).copy()
+        table = kelly_compiled.batch(setup, vary, arrival_radius=row["arrival_radius"],
+                      collision_radius=row["collision_radius"], **options)
+        labels, categories = classify_kelly(table), KELLY_CATEGORIES
+    else:
+        if not row["capture_radius"] or not row["far_radius"]:
+            raise ValueError(f"data/maps.csv (map {name}): a sphere map needs capture_radius and far_radius")
+        setup = sphere_setup(row["experiment"], method=method or "euler")
+        steps = int(row["steps"][0]) if row["steps"] else None
+        table = sphere_compiled.batch(setup, vary, arrival_radius=row["arrival_radius"],
+                       capture_radius=row["capture_radius"][0],
+                       collision_radius=row["collision_radius"], steps=steps, **options)
+        labels = classify_sphere(table, row["capture_radius"][0], row["far_radius"][0])
+        categories = SPHERE_CATEGORIES if (labels == "collided").any() else SPHERE_CATEGORIES[:3]
+    return OutcomeMap(name, row, setup, xs, ys, labels.reshape(n, n), categories, table)
+
+
+def behind_barrier(m: OutcomeMap) -> np.ndarray:
+    """Mask of a Kelly map's starts on the figure's side of its barrier (the line through its end obstacles)."""
+    first, last = m.setup.obstacles[0].position, m.setup.obstacles[-1].position
+    X, Y = np.meshgrid(m.x, m.y)
+    side = np.sign(lateral_deviation(X, Y, first, last))
+    own = np.sign(lateral_deviation(np.array([m.setup.start[0]]), np.array([m.setup.start[1]]), first, last))[0]
+    return side == own
+
+
+def typical(m: OutcomeMap, radius: float) -> dict:
+    """How typical a Kelly figure's outcome is: its own run, its neighbourhood within `radius` (m),
+    and the starts behind the barrier."""
+    own = classify_kelly(kelly_compiled.batch(m.setup, arrival_radius=m.row["arrival_radius"],
+                                              collision_radius=m.row["collision_radius"], workers=1))[0]
+    label, share, n = m.share_near(*m.setup.start, radius)
+    back = behind_barrier(m)
+    return {"map": m.name, "the figure's run": own,
+            f"starts within {radius:g} m with that outcome": f"{100 * share:.0f} % of {n}" if own == label else "-",
+            "starts behind the barrier": int(back.sum()),
+            "of which trapped": f"{100 * np.mean(m.labels[back] == 'trapped'):.0f} %",
+            "of which reach": f"{100 * np.mean(m.labels[back] == 'reached'):.0f} %"}
+
+
+def panel_regimes(m: OutcomeMap, other: OutcomeMap | None, other_name: str | None, panels, rows: dict,
+                  near_fraction: float) -> pd.DataFrame:
+    """For each S^2 panel: its cell's regime, how many cells within +-near_fraction of its (alpha, C_a)
+    share it, and its regime under the other scheme's map."""
+    table = []
+    for p in panels:
+        a, c = rows[p]["alpha"], rows[p]["Ca_T"]
+        label, share, n = m.share_near(a, c, near_fraction * a, near_fraction * c)
+        entry = {"panel": p, "alpha": a, "C_a": c, "regime (eq 52)": label,
+                 f"cells within {100 * near_fraction:.0f} % alike": f"{100 * share:.0f} % of {n}"}
+        if other is not None:
+            entry[f"regime ({other_name})"] = other.label_at(a, c)
+        table.append(entry)
+    return pd.DataFrame(table)
