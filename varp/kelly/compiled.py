@@ -287,8 +287,8 @@ def batch(setup, vary: dict | None = None, *, arrival_radius: float, collision_r
     warm = (state0[:1], alpha[:1], src[:1], robot, h, 1, rk4, arrival_radius, collision_radius,
             True, True)
     summary = B.run_chunks(_kelly_chunk, (state0, alpha, src), shared, warm, client=client,
-                       workers=workers, chunk_size=chunk_size, progress=progress,
-                       label=f"batch {setup.experiment}")
+                           workers=workers, chunk_size=chunk_size, progress=progress,
+                           label=f"batch {setup.experiment}")
     B.raise_non_finite("kelly.compiled.batch", summary, vary, 3, 2)
     out = B.frame(vary, n)
     arrival, collision, last = summary[:, 0], summary[:, 1], summary[:, 2]
@@ -303,9 +303,9 @@ def batch(setup, vary: dict | None = None, *, arrival_radius: float, collision_r
 
 
 def trajectory(setup):
-    """One Kelly run of `setup` by the compiled loop of `batch`: the table of `varp.kelly.simulate`.
+    """One Kelly run of `setup` by the compiled loop of `batch`: the table of `varp.kelly.model.simulate`.
 
-    Same columns (t x y u v theta omega FR FL, theta wrapped) and the same numbers to rounding
+    Same columns (t x y u v theta omega FR FL, theta wrapped) and the same numbers, bit for bit
     (tests/test_compiled.py), twenty to fifty times faster: what the step-size study of notebook 05
     uses for runs of 600,000 steps.
     """

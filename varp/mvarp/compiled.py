@@ -248,8 +248,8 @@ def _sphere_arrays(setup, vary: dict, n: int):
 
 
 def batch(setup, vary: dict | None = None, *, arrival_radius: float, capture_radius: float,
-           collision_radius: float = 0.0, stop_on=("collided",), steps: int | None = None,
-           client=None, workers: int = 2, chunk_size: int | None = None, progress: bool | None = None):
+          collision_radius: float = 0.0, stop_on=("collided",), steps: int | None = None,
+          client=None, workers: int = 2, chunk_size: int | None = None, progress: bool | None = None):
     """Run many M-VARP trajectories on S^2 (eq 42; `setup.method`: eq 52 or the geodesic Heun
     step) and return one summary row per trajectory.
 
@@ -302,8 +302,8 @@ def batch(setup, vary: dict | None = None, *, arrival_radius: float, capture_rad
     warm = (x0[:1], v0[:1], alpha[:1], src[:1], mu, h, 1, heun, arrival_radius, capture_radius,
             collision_radius, True, True)
     summary = B.run_chunks(_sphere_chunk, (x0, v0, alpha, src), shared, warm, client=client,
-                       workers=workers, chunk_size=chunk_size, progress=progress,
-                       label=f"batch {setup.panel}")
+                           workers=workers, chunk_size=chunk_size, progress=progress,
+                           label=f"batch {setup.panel}")
     B.raise_non_finite("mvarp.compiled.batch", summary, vary, 4, 2)
     out = B.frame(vary, n)
     arrival, collision = summary[:, 0], summary[:, 1]

@@ -258,8 +258,8 @@ def metrics_across(model: str, variants: list, experiments: list | None = None, 
                    client=None, workers: int = 2, progress: bool | None = None) -> dict:
     """{variant label: {experiment: metrics}} for each (method, h) variant and experiment.
 
-    Kelly runs use the compiled loop of `varp.mvarp.compiled` (bit for bit `varp.kelly.simulate`). S^2 runs
-    use it too when `compiled` (same scheme as `varp.mvarp.simulate`, equal to rounding, a hundred
+    Kelly runs use `varp.kelly.compiled` (bit for bit `varp.kelly.simulate`). S^2 runs use
+    `varp.mvarp.compiled` when `compiled` (same scheme as `varp.mvarp.simulate`, equal to rounding, a hundred
     times faster at h = 0.001), else `varp.mvarp.simulate` itself, as notebook 04 does. One task per
     (experiment, variant) goes to `varp.batch.map_tasks` (the local process pool by default, or a
     Dask `client`), longest first.
