@@ -61,11 +61,25 @@ def _make(dst, env, target, **kwargs):
                             start_new_session=True, **kwargs)
 
 
-def test_interrupted_figure_run_leaves_the_figure_whole(project_copy):
+FIG02 = "fig02,Fig 2,\"single target, no obstacles\",0.2,4.5,0.064,300,0.01,"
+
+
+def _slow_fig02(dst) -> str:
+    """Make fig02's run last long enough to be interrupted under way (t_final 300 s -> 30000 s);
+    returns the table's original text."""
+    table = dst / "data" / "kelly_experiments.csv"
+    text = table.read_text()
+    assert FIG02 in text
+    table.write_text(text.replace(FIG02, FIG02.replace(",300,", ",30000,")))
+    return text
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["ctrl-c", "kill-9"])
+def test_interrupted_figure_run_leaves_the_figure_whole(project_copy, sig):
     dst, env = project_copy
     fig = dst / "figures" / "fig02.png"
     original = fig.read_bytes()
-    (dst / "data" / "kelly_experiments.csv").touch()  # make fig02 stale
+    text = _slow_fig02(dst)
     proc = _make(dst, env, "figures/fig02.png")
     runs = dst / "build" / "runs" / "fig02.ipynb"
     deadline = time.time() + 120
@@ -73,12 +87,14 @@ def test_interrupted_figure_run_leaves_the_figure_whole(project_copy):
         time.sleep(0.2)
     assert runs.exists(), proc.communicate()
     time.sleep(2.0)
-    os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C to make and everything it started
+    assert proc.poll() is None, "the slowed run ended before it could be interrupted"
+    os.killpg(proc.pid, sig)  # Ctrl-C, or kill -9, to make and everything it started
     proc.communicate(timeout=120)
     assert proc.returncode != 0
     assert fig.read_bytes() == original
     assert [p.name for p in fig.parent.iterdir() if p.name.startswith(".")] == []
-    # The next run completes, and the same inputs give the same bytes.
+    # The next run, on the original table, completes, and the same inputs give the same bytes.
+    (dst / "data" / "kelly_experiments.csv").write_text(text)
     again = _make(dst, env, "figures/fig02.png")
     out, err = again.communicate(timeout=300)
     assert again.returncode == 0, err
