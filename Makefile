@@ -24,7 +24,7 @@ export SOURCE_DATE_EPOCH := 0
 # Notebooks run by make (figures, tests) show no progress bars.
 export VARP_BATCH := 1
 
-.PHONY: all setup figures test notebooks lab clean distclean
+.PHONY: all setup figures all-figures test notebooks lab clean distclean
 all: figures
 
 # ---------------------------------------------------------------- environment
@@ -75,7 +75,15 @@ MAPS_NB := notebooks/06_maps.ipynb
 MAPS_FIGS := $(addprefix figures/maps_,basin_fig08.png basin_fig09.png sphere_alpha_Ca.png)
 
 FIGURES := $(KELLY_FIGS) $(SWARM_FIGS) $(SPHERE_FIGS) $(NUMERICS_FIGS) $(MAPS_FIGS)
-figures: $(FIGURES)
+# One `make figures` at a time in a tree: a second one, started while the first runs, stops at once
+# with a clear message instead of racing it for the same staging folders.
+FIGURES_LOCK := build/.figures.lock
+figures: | $(STAMP)
+	@mkdir -p build
+	@rc=0; flock -n -E 75 $(FIGURES_LOCK) $(MAKE) --no-print-directory all-figures || rc=$$?; \
+	  if [[ $$rc == 75 ]]; then echo "make figures: another make figures is running in this tree" \
+	    "(it holds $(FIGURES_LOCK)); wait for it to finish" >&2; fi; exit $$rc
+all-figures: $(FIGURES)
 
 build/params/kelly/.split: data/kelly_experiments.csv $(CORE_SRC) varp/kelly/setups.py | $(STAMP)
 	$(PY) -m varp split $< $(@D)
@@ -126,9 +134,10 @@ $(SWARM_FIGS) &: data/swarm_experiments.csv $(SWARM_NB) $(SWARM_SRC) | $(STAMP)
 $(NUMERICS_FIGS) &: $(NUMERICS_NB) $(NUMERICS_SRC) | $(STAMP)
 	$(call run_group,numerics,$(NUMERICS_NB),$(NUMERICS_FIGS))
 
-# The full-size maps (100 x 100); the committed notebook runs CI-sized 24 x 24 grids.
+# The full-size maps (100 x 100), adaptive; the committed notebook runs CI-sized 24 x 24 grids and
+# compares them with brute force (benchmarks/maps.py does that at full size).
 $(MAPS_FIGS) &: $(MAPS_NB) $(MAPS_SRC) | $(STAMP)
-	$(call run_group,maps,$(MAPS_NB),$(MAPS_FIGS),-p full_size True)
+	$(call run_group,maps,$(MAPS_NB),$(MAPS_FIGS),-p full_size True -p compare_brute_force False)
 
 # ---------------------------------------------------------------- tests
 test: $(STAMP)

@@ -94,8 +94,39 @@ def test_robot_constants_are_checked(kwargs, match):
         kelly.KELLY.with_(**kwargs)
 
 
-def test_a_run_that_blows_up_names_the_step_and_the_state():
-    # h = 5 s is far beyond forward Euler's stability limit 2 m / mu = 2.3 s: the velocity diverges.
+def test_a_step_beyond_forward_eulers_stability_limit_is_refused_before_the_run():
+    # eq 29: u_{n+1} = (1 - h mu/m) u_n + ..., which grows unless h < 2 m/mu = 2.289 s
+    for h in (2.3, 5.0):
+        with pytest.raises(ValueError, match=r"h = .* is at or beyond the stability limit of forward Euler "
+                                             r"\(eqs 29-32\) on the Kelly plant: .* unless h < 2 m/mu .*: 2\.289"):
+            kelly.simulate([T], (0.0, 0.0), 0.8, 0.2, t_final=5000.0, h=h)
+    with pytest.raises(ValueError, match=r"stability limit of RK4 on the Kelly plant: .* h < 2\.78529 m/mu .*: 3\.188"):
+        kelly.simulate([T], (0.0, 0.0), 0.8, 0.2, t_final=5000.0, h=3.2, method="rk4")
+    kelly.simulate([T], (0.0, 0.0), 0.8, 0.2, t_final=50.0, h=3.0, method="rk4")  # RK4 is stable there
+    with pytest.raises(ValueError, match=r"unless h < 2 m/mu .*: 2\.289"):
+        kelly_setup("fig03", {"h": 2.5})
+    with pytest.raises(ValueError, match=r"unless h < 2 J/psi .*: 15\.62"):
+        kelly.simulate([T], (0.0, 0.0), 0.8, 0.2, t_final=5000.0, h=16.0, robot=kelly.KELLY.with_(mu=0.0))
+
+
+def test_a_run_too_long_for_memory_is_refused_before_anything_is_allocated(monkeypatch):
+    with pytest.raises(ValueError, match=r"t_final / h = 1000000000000000 would need 128 PiB for the run's "
+                                         r"table .* more than the limit of"):
+        kelly.simulate([T], (0.0, 0.0), 0.8, 0.2, t_final=1e13, h=0.01)
+    with pytest.raises(ValueError, match=r"t_final / h = 5000000000 would need"):
+        kelly_setup("fig03", {"t_final": 5e7})
+    monkeypatch.setenv("VARP_MEMORY_LIMIT", "1M")
+    with pytest.raises(ValueError, match=r"t_final / h = 10000 would need 1.37 MiB .* limit of 1 MiB "
+                                         r"\(VARP_MEMORY_LIMIT\)"):
+        kelly.simulate([T], (0.0, 0.0), 0.8, 0.2, t_final=100.0)
+    monkeypatch.setenv("VARP_MEMORY_LIMIT", "lots")
+    with pytest.raises(ValueError, match=r"VARP_MEMORY_LIMIT must be a size such as 8G or 500M, got 'lots'"):
+        kelly.simulate([T], (0.0, 0.0), 0.8, 0.2, t_final=100.0)
+
+
+def test_a_run_that_blows_up_names_the_step_and_the_state(monkeypatch):
+    # With the stability check out of the way, the guard behind it still names the step and the state.
+    monkeypatch.setattr(kelly, "check_run", lambda t_final, h, robot, method: kelly.n_steps(t_final, h))
     with pytest.raises(ValueError, match=r"kelly\.simulate: the state became non-finite at step \d+ "
                                          r"\(x=.*u=.*\)"):
         kelly.simulate([T], (0.0, 0.0), 0.8, 0.2, t_final=50000.0, h=5.0)
@@ -249,8 +280,30 @@ def test_swarm_zero_magnitude_allows_any_length():
     assert np.all(np.isfinite(run.x))
 
 
-def test_swarm_blow_up_names_the_step_and_the_state():
-    # h beta = 50 > 2: the friction step overshoots and the speed grows 49-fold a step until overflow
+def test_swarm_step_beyond_the_stability_limit_is_refused():
+    # v_{n+1} = (1 - h beta/m) v_n + ...: it grows unless h < 2 m/beta
+    with pytest.raises(ValueError, match=r"h = 100\.0 is at or beyond the stability limit of the semi-implicit "
+                                         r"Euler step of eq 1: .* unless h < 2 m/beta: 4$"):
+        swarm.simulate(X0, V0, **{**GOOD, "h": 100.0, "steps": 1000})
+    with pytest.raises(ValueError, match=r"unless h < 2 m/beta: 8$"):
+        swarm.simulate(X0, V0, **{**GOOD, "h": 8.0, "mass": 2.0})
+
+
+def test_swarm_sizes_beyond_memory_are_refused_up_front():
+    with pytest.raises(ValueError, match=r"steps / record_every = 1000000000001 would need .* TiB"):
+        swarm.simulate(X0, V0, **{**GOOD, "steps": 10 ** 12})
+    swarm.simulate(X0, V0, **{**GOOD, "steps": 10 ** 4, "record_every": 10 ** 4})   # two frames: fine
+    with pytest.raises(ValueError, match=r"N = 100000000000 would need .* for the initial positions"):
+        swarm.random_initial_conditions(10 ** 11, seed=1)
+    from varp.swarm.setups import experiment_job, load_experiments
+    with pytest.raises(ValueError, match=r"N = 10000000 would need 2.84 PiB for the N x N pair distances"):
+        experiment_job(load_experiments()["mill"], N=10 ** 7)
+
+
+def test_swarm_blow_up_names_the_step_and_the_state(monkeypatch):
+    # With the stability check out of the way, the guard behind it still names the step and the state:
+    # h beta = 50 > 2, the friction step overshoots and the speed grows 49-fold a step until overflow.
+    monkeypatch.setattr(swarm.model, "check_stable_step", lambda *args: None)
     with pytest.raises(ValueError, match=r"swarm.simulate: the state became non-finite at step \d+"):
         swarm.simulate(X0, V0, **{**GOOD, "h": 100.0, "steps": 1000})
 
@@ -369,8 +422,36 @@ def test_whole_float_steps_and_nearly_antipodal_source_far_enough():
     mvarp_simulate(**good(sources=[Source(tuple(q), Ca=3.0, la=0.2)]))
 
 
-def test_mvarp_blow_up_names_the_step_and_the_state():
-    # h mu = 30: the factor (1 - h mu) of eq 52 makes |v| grow 29-fold per step until it overflows
+def test_mvarp_step_beyond_the_stability_limit_is_refused():
+    # eq 52: v^{k+1} = P((1 - h mu) v^k + h u^k), which grows unless h mu < 2; the Heun step likewise
+    for method in ("euler", "heun"):
+        with pytest.raises(ValueError, match=r"h = 0\.01 is at or beyond the stability limit of eq 52 \(and "
+                                             r"of the Heun step\): .* unless h < 2/mu: 0\.006667"):
+            mvarp_simulate(**good(mu=300.0, method=method))
+    with pytest.raises(ValueError, match=r"unless h < 2/mu: 0\.5"):
+        sphere_setup("fig15a", {"mu": 4.0, "h": 0.6})
+    from dataclasses import replace
+
+    from varp.mvarp import compiled
+    unstable = replace(sphere_setup("fig15a"), h=0.5)
+    with pytest.raises(ValueError, match=r"unless h < 2/mu: 0\.5"):
+        compiled.batch(unstable, arrival_radius=0.1, capture_radius=0.2, workers=1, progress=False)
+    with pytest.raises(ValueError, match=r"unless h < 2/mu: 0\.5"):
+        compiled.trajectory(unstable)
+
+
+def test_mvarp_run_too_long_for_memory_is_refused():
+    with pytest.raises(ValueError, match=r"steps = 10000000000000 would need .* for the run's table of 8 columns"):
+        mvarp_simulate(**good(steps=10 ** 13))
+    with pytest.raises(ValueError, match=r"steps = 10000000000000 would need"):
+        sphere_setup("fig15a", {"steps": 10 ** 13})
+
+
+def test_mvarp_blow_up_names_the_step_and_the_state(monkeypatch):
+    # With the stability check out of the way, the guard behind it still names the step and the state:
+    # h mu = 30, the factor (1 - h mu) of eq 52 makes |v| grow 29-fold per step until it overflows.
+    from varp.mvarp import model
+    monkeypatch.setattr(model, "check_run", lambda steps, h, mu, k: (steps, h, mu))
     with pytest.raises(ValueError, match="mvarp.simulate: the state became non-finite at step"):
         mvarp_simulate(R2, [Source((1.0, 1.0), Ca=1.0)], [0.0, 0.0], [0.1, 0.0], alpha=1.0, mu=3000.0, steps=500)
 

@@ -298,7 +298,27 @@ def test_bad_maps_table(tmp_path):
         maps.map_rows(tmp_path / "maps.csv")
 
 
-def test_a_diverging_trajectory_is_reported_not_returned_as_nan():
-    setup = kelly_setup("fig03", {"h": 5.0, "t_final": 5000})
+def test_an_unstable_step_is_refused_before_the_batch_runs():
+    unstable = replace(kelly_setup("fig03"), h=5.0)
+    with pytest.raises(ValueError, match=r"h = 5\.0 is at or beyond the stability limit .* h < 2 m/mu .*: 2\.289"):
+        kc.batch(unstable, {"start_x": [0.0]}, **RADII, **LOCAL)
+    with pytest.raises(ValueError, match=r"h < 2\.78529 m/mu .*: 3\.188"):
+        kc.trajectory(replace(kelly_setup("fig03", {"t_final": 50}), h=3.5, method="rk4"))
+
+
+def test_a_diverging_trajectory_is_reported_not_returned_as_nan(monkeypatch):
+    # With the stability check out of the way, the loop's own guard still reports the divergence.
+    monkeypatch.setattr(kc.model, "check_step", lambda h, robot, method: h)
+    setup = replace(kelly_setup("fig03"), h=5.0, t_final=5000.0)
     with pytest.raises(ValueError, match=r"kelly.compiled.batch: trajectory 0 .* became non-finite at step \d+"):
         kc.batch(setup, {"start_x": [0.0]}, **RADII, **LOCAL)
+
+
+def test_a_batch_too_big_for_memory_is_refused(monkeypatch):
+    monkeypatch.setenv("VARP_MEMORY_LIMIT", "100K")
+    with pytest.raises(ValueError, match=r"trajectories = 1000 would need 1\.16 MiB for their source tables.* limit of 100 KiB"):
+        kc.batch(FIG03, {"start_x": np.zeros(1000)}, **RADII, **LOCAL)
+    with pytest.raises(ValueError, match=r"trajectories = 1000 would need"):
+        mc.batch(FIG15, {"alpha": np.ones(1000)}, arrival_radius=0.1, capture_radius=0.2, **LOCAL)
+    with pytest.raises(ValueError, match=r"grid_n = 100 would need .* for the 100 x 100 cells"):
+        maps.outcome_map("basin_fig08", grid_n=100)

@@ -114,3 +114,22 @@ def test_failed_figure_run_names_the_experiment_and_keeps_the_figure(project_cop
     assert "experiment fig02 failed" in err
     assert "alpha must be > 0, got -0.2" in out + err
     assert fig.read_bytes() == original
+
+
+def test_a_second_make_figures_is_refused_while_one_runs(project_copy):
+    dst, env = project_copy
+    (dst / "build").mkdir()
+    lock = dst / "build" / ".figures.lock"
+    holder = subprocess.Popen(["flock", str(lock), "sleep", "60"], start_new_session=True)
+    try:
+        deadline = time.time() + 10
+        while not lock.exists() and time.time() < deadline:
+            time.sleep(0.1)
+        time.sleep(0.5)
+        second = _make(dst, env, "figures")
+        out, err = second.communicate(timeout=60)
+        assert second.returncode != 0
+        assert "another make figures is running in this tree" in err
+    finally:
+        os.killpg(holder.pid, signal.SIGKILL)
+        holder.wait()

@@ -8,9 +8,15 @@ from deep inside numpy.
 from __future__ import annotations
 
 import math
+import os
 from numbers import Integral, Real
 
 import numpy as np
+
+#: The largest size a number given to `varp` may have. Far beyond any physical value of these models,
+#: and small enough that the few products a step forms (a velocity squared, a magnitude over a length)
+#: stay finite in double precision (which overflows at 1.8e308).
+MAX_MAGNITUDE = 1e100
 
 
 class NonFiniteValue(ValueError):
@@ -27,6 +33,9 @@ def finite_real(name: str, value) -> float:
     value = float(value)
     if not math.isfinite(value):
         raise ValueError(f"{name} must be finite, got {value!r}")
+    if abs(value) > MAX_MAGNITUDE:
+        raise ValueError(f"{name} = {value!r} is beyond {MAX_MAGNITUDE:g} in size, where the arithmetic "
+                         "of a step would overflow")
     return value
 
 
@@ -55,6 +64,8 @@ def positive_int(name: str, value) -> int:
             raise ValueError(f"{name} must be a whole number > 0, got {value!r}")
     if value <= 0:
         raise ValueError(f"{name} must be a whole number > 0, got {value!r}")
+    if value > MAX_MAGNITUDE:
+        raise ValueError(f"{name} = {value!r} is beyond {MAX_MAGNITUDE:g}")
     return int(value)
 
 
@@ -70,6 +81,7 @@ def finite_vector(name: str, value, dim: int | None = None) -> np.ndarray:
         raise ValueError(f"{name} must have {dim} components, got {arr.size}: {value!r}")
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite, got {value!r}")
+    _bounded(name, arr)
     return arr
 
 
@@ -82,7 +94,15 @@ def finite_array(name: str, value) -> np.ndarray:
     if not np.all(np.isfinite(arr)):
         bad = float(arr[~np.isfinite(arr)].ravel()[0])
         raise ValueError(f"{name} must be finite, got an array holding {bad!r}")
+    _bounded(name, arr)
     return arr
+
+
+def _bounded(name: str, arr: np.ndarray) -> None:
+    big = np.abs(arr) > MAX_MAGNITUDE
+    if np.any(big):
+        raise ValueError(f"{name} holds {float(arr[big].ravel()[0])!r}, beyond {MAX_MAGNITUDE:g} in size, "
+                         "where the arithmetic of a step would overflow")
 
 
 def non_finite_state(model: str, step: int, state: dict) -> ValueError:
@@ -90,3 +110,129 @@ def non_finite_state(model: str, step: int, state: dict) -> ValueError:
     shown = ", ".join(f"{k}={v!r}" for k, v in state.items())
     return ValueError(f"{model}: the state became non-finite at step {step} ({shown}); "
                       "the step size h is probably too large for these parameters")
+
+
+# --------------------------------------------------------------------------------------------------
+# sizes the machine cannot hold, refused before anything is allocated
+# --------------------------------------------------------------------------------------------------
+
+#: The share of this machine's memory one array (or one run's arrays together) may take.
+MEMORY_FRACTION = 0.5
+
+
+def _parse_bytes(text: str) -> int:
+    """'2G' -> 2 * 1024**3; plain numbers are bytes."""
+    units = {"": 1, "K": 1024, "M": 1024 ** 2, "G": 1024 ** 3, "T": 1024 ** 4}
+    t = text.strip().upper().removesuffix("B").removesuffix("I")
+    unit = t[-1] if t and t[-1] in units else ""
+    try:
+        value = float(t[:-1] if unit else t)
+    except ValueError:
+        raise ValueError(f"VARP_MEMORY_LIMIT must be a size such as 8G or 500M, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"VARP_MEMORY_LIMIT must be > 0, got {text!r}")
+    return int(value * units[unit])
+
+
+def physical_memory() -> int:
+    """This machine's memory in bytes (0 where the system does not say)."""
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (AttributeError, OSError, ValueError):
+        return 0
+
+
+def memory_limit() -> int:
+    """The most memory one run may ask for: the environment variable VARP_MEMORY_LIMIT (8G, 500M, ...)
+    if set, else MEMORY_FRACTION of this machine's memory (4 GiB where the system does not say)."""
+    text = os.environ.get("VARP_MEMORY_LIMIT")
+    if text:
+        return _parse_bytes(text)
+    total = physical_memory()
+    return int(MEMORY_FRACTION * total) if total else 4 * 1024 ** 3
+
+
+def human_bytes(n: float) -> str:
+    """1536 -> '1.5 KiB'."""
+    n = float(min(n, 1e300))
+    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
+        if abs(n) < 1024 or unit == "PiB":
+            return f"{n:.3g} {unit}" if unit != "B" else f"{int(n)} B"
+        n /= 1024
+    return f"{n:.3g} PiB"
+
+
+def check_memory(name: str, value, nbytes: float, what: str) -> None:
+    """Refuse a size before allocating it: `name` = `value` would need `nbytes` bytes for `what`.
+
+    >>> check_memory("steps", 10, 800, "the trajectory")      # small: nothing happens
+    """
+    limit = memory_limit()
+    if nbytes > limit:
+        source = "VARP_MEMORY_LIMIT" if os.environ.get("VARP_MEMORY_LIMIT") else \
+            f"{MEMORY_FRACTION:g} of this machine's memory; set VARP_MEMORY_LIMIT to change it"
+        raise ValueError(f"{name} = {value!r} would need {human_bytes(nbytes)} for {what}, more than "
+                         f"the limit of {human_bytes(limit)} ({source})")
+
+
+def check_stable_step(name: str, h: float, limit: float, scheme: str, rule: str) -> None:
+    """Refuse a step h at or beyond an explicit scheme's stability limit for the friction term alone:
+    beyond it the velocity grows every step whatever the potential does."""
+    if h >= limit:
+        raise ValueError(f"{name} = {h!r} is at or beyond the stability limit of {scheme}: the friction "
+                         f"term alone makes the velocity grow unless {name} < {rule}: {limit:.4g}")
+
+
+# --------------------------------------------------------------------------------------------------
+# notebook parameters (papermill passes numbers, strings, booleans, lists, dicts and None)
+# --------------------------------------------------------------------------------------------------
+
+def flag(name: str, value) -> bool:
+    """True or False, nothing else (papermill passes booleans as booleans)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
+def whole_number(name: str, value, minimum: int = 0) -> int:
+    """A whole number >= minimum."""
+    if isinstance(value, bool) or not isinstance(value, (Integral, np.integer, Real, np.floating)):
+        raise ValueError(f"{name} must be a whole number >= {minimum}, got {value!r}")
+    if isinstance(value, (Real, np.floating)) and not (math.isfinite(value) and float(value).is_integer()):
+        raise ValueError(f"{name} must be a whole number >= {minimum}, got {value!r}")
+    if int(value) < minimum or abs(value) > MAX_MAGNITUDE:
+        raise ValueError(f"{name} must be a whole number >= {minimum} (and at most {MAX_MAGNITUDE:g}), got {value!r}")
+    return int(value)
+
+
+def choice(name: str, value, choices: tuple):
+    """One of `choices`."""
+    if isinstance(value, (list, dict)) or value not in choices:
+        raise ValueError(f"{name} must be one of {choices}, got {value!r}")
+    return value
+
+
+def positive_list(name: str, value) -> list:
+    """A non-empty list of finite numbers > 0 (step sizes, say)."""
+    if not isinstance(value, (list, tuple)) or not value:
+        raise ValueError(f"{name} must be a non-empty list of numbers > 0, got {value!r}")
+    return [positive(f"{name}[{k}]", v) for k, v in enumerate(value)]
+
+
+def names_in(name: str, value, known) -> list:
+    """A non-empty list of names, each one of `known`."""
+    if not isinstance(value, (list, tuple)) or not value:
+        raise ValueError(f"{name} must be a non-empty list of names, got {value!r}")
+    for k, v in enumerate(value):
+        if not isinstance(v, str) or v not in known:
+            raise ValueError(f"{name}[{k}] = {v!r} is not one of {', '.join(known)}")
+    return list(value)
+
+
+def folder(name: str, value):
+    """None, or a folder path given as text."""
+    if value is None:
+        return None
+    if not isinstance(value, (str, os.PathLike)) or not str(value).strip():
+        raise ValueError(f"{name} must be a folder path (text) or None, got {value!r}")
+    return value

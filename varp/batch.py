@@ -33,7 +33,7 @@ from multiprocessing import get_context
 import numpy as np
 import pandas as pd
 
-from ._checks import nonnegative, positive_int
+from ._checks import check_memory, nonnegative, positive_int
 from .potentials import check_magnitudes, slope_columns
 
 OUTCOMES = ("timed_out", "reached", "collided")
@@ -249,6 +249,13 @@ def check_run_options(stop_on, workers, chunk_size, client, progress, arrival_ra
 
 def column(vary: dict, name: str, default: float, n: int) -> np.ndarray:
     return vary[name] if name in vary else np.full(n, float(default))
+
+
+def check_batch_memory(n: int, sources: int, columns: int) -> None:
+    """Refuse a batch of n trajectories whose per-trajectory arrays (source tables of `columns` numbers
+    per source, initial states, summaries and the result table) would not fit in memory."""
+    check_memory("trajectories", n, n * (sources * columns + 64) * 8 * 2,
+                 "their source tables, states and summary rows")
 
 
 def target_terms(vary: dict, target, n: int, where: str, inverse: bool = False):

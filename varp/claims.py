@@ -20,6 +20,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from ._checks import folder
 from .paths import FIGURES, SETTINGS
 from .tables import read_settings
 
@@ -191,7 +192,7 @@ class ClaimsReport:
         self.settings = read_settings(SETTINGS, model)
         self.method = method
         self.overrides = {k: v for k, v in (overrides or {}).items() if v is not None}
-        self.figures_dir = Path(figures_dir) if figures_dir is not None else None
+        self.figures_dir = Path(figures_dir) if folder("figures_dir", figures_dir) is not None else None
         if (self.overrides and self.figures_dir is not None
                 and self.figures_dir.resolve() == FIGURES.resolve()):
             raise ValueError("a run with overridden parameters must not write into the committed "

@@ -27,7 +27,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from ._checks import finite_array, finite_real, finite_vector, nonnegative
+from ._checks import MAX_MAGNITUDE, finite_array, finite_real, finite_vector, nonnegative
 
 
 @dataclass(frozen=True)
@@ -105,6 +105,15 @@ def check_magnitudes(Ca, la, Cr, lr, names=("Ca", "la", "Cr", "lr"), where: str 
             if np.any(c < 0.0):
                 raise ValueError(f"{where}{name} must be >= 0, got {float(c[c < 0.0].ravel()[0])!r}")
     for c_name, c, l_name, length in ((names[0], Ca, names[1], la), (names[2], Cr, names[3], lr)):
+        on = np.asarray(c) != 0.0
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            steep = on & (np.asarray(length) > 0.0) & ~(np.abs(np.asarray(c) / np.where(on, length, 1.0))
+                                                       <= MAX_MAGNITUDE)
+        if np.any(steep):
+            c_bad = float(np.broadcast_to(c, steep.shape)[steep].ravel()[0])
+            l_bad = float(np.broadcast_to(length, steep.shape)[steep].ravel()[0])
+            raise ValueError(f"{where}{c_name} / {l_name} = {c_bad!r} / {l_bad!r} is beyond {MAX_MAGNITUDE:g}: "
+                             "the slope of the potential would overflow")
         bad = (np.asarray(c) != 0.0) & (np.asarray(length) <= 0.0)
         if np.any(bad):
             c_bad = float(np.broadcast_to(c, bad.shape)[bad].ravel()[0])

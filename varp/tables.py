@@ -23,6 +23,7 @@ import json
 import math
 from pathlib import Path
 
+from ._checks import MAX_MAGNITUDE
 from .io import write_text
 
 PROVENANCE = ("stated", "chosen", "why")
@@ -49,6 +50,8 @@ def parse_cell(kind: str, text, where: str):
                 raise ValueError(f"{where}: {item!r} is not a number (in {text!r})") from None
             if not math.isfinite(value):
                 raise ValueError(f"{where}: {item!r} is not finite")
+            if abs(value) > MAX_MAGNITUDE:
+                raise ValueError(f"{where}: {item!r} is beyond {MAX_MAGNITUDE:g} in size")
             out.append(value)
         return tuple(out)
     if text is None or (isinstance(text, str) and text.strip() == ""):
@@ -61,6 +64,8 @@ def parse_cell(kind: str, text, where: str):
         raise ValueError(f"{where}: {text!r} is not a number") from None
     if not math.isfinite(value):
         raise ValueError(f"{where}: {text!r} is not finite")
+    if abs(value) > MAX_MAGNITUDE:
+        raise ValueError(f"{where}: {text!r} is beyond {MAX_MAGNITUDE:g} in size")
     if kind == "float":
         return value
     if kind == "int":

@@ -210,6 +210,7 @@ def _kelly_chunk(state0, alpha, src, robot, h, steps, rk4, arrival_radius, colli
 
 def _kelly_arrays(setup, vary: dict, n: int):
     """Initial states (n, 6), alpha (n,) and source tables (n, S, 6) of a Kelly batch."""
+    B.check_batch_memory(n, len(setup.sources), 6)
     check_sources(setup.sources, dim=2)
     where = f"kelly.compiled.batch (experiment {setup.experiment})"
     alpha = B.column(vary, "alpha", setup.alpha, n)
@@ -278,7 +279,7 @@ def batch(setup, vary: dict | None = None, *, arrival_radius: float, collision_r
     stop_on, workers, chunk_size, arrival_radius, collision_radius = B.check_run_options(
         stop_on, workers, chunk_size, client, progress, arrival_radius, collision_radius)
     vary, n = B.check_vary(vary, VARY, "Kelly")
-    h = positive("h", setup.h)
+    h = model.check_step(setup.h, setup.robot, setup.method)
     steps = model.n_steps(positive("t_final", setup.t_final), h)
     state0, alpha, src, robot = _kelly_arrays(setup, vary, n)
     rk4 = setup.method == "rk4"
@@ -314,7 +315,7 @@ def trajectory(setup):
     if setup.method not in METHODS:
         raise ValueError(f"setup.method must be one of {METHODS}, got {setup.method!r}")
     model.check_start(setup.sources, setup.start)
-    steps = model.n_steps(positive("t_final", setup.t_final), positive("h", setup.h))
+    steps = model.check_run(setup.t_final, setup.h, setup.robot, setup.method)
     state0, alpha, src, robot = _kelly_arrays(setup, {}, 1)
     out = np.empty((steps + 1, len(model.COLUMNS)))
     failed = _kelly_record(state0, alpha, src, robot, float(setup.h), steps, setup.method == "rk4", out)

@@ -36,7 +36,16 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
-from .._checks import finite_real, finite_vector, non_finite_state, nonnegative, positive
+from .._checks import (
+    MAX_MAGNITUDE,
+    check_memory,
+    check_stable_step,
+    finite_real,
+    finite_vector,
+    non_finite_state,
+    nonnegative,
+    positive,
+)
 from ..potentials import Source, check_sources, planar_gradient, planar_terms  # noqa: F401 (Source: the doctests)
 
 TWO_PI = 2.0 * math.pi
@@ -161,13 +170,47 @@ def check_start(sources, start) -> tuple[float, float]:
 
 def n_steps(t_final: float, h: float) -> int:
     """Number of steps of size h covering [0, t_final] (t_final/h rounded to a whole number)."""
-    n = int(round(t_final / h))
+    ratio = t_final / h
+    if not ratio <= MAX_MAGNITUDE:
+        raise ValueError(f"t_final / h = {t_final!r} / {h!r} = {ratio!r} steps is beyond {MAX_MAGNITUDE:g}")
+    n = int(round(ratio))
     if n < 1:
         raise ValueError(f"t_final = {t_final!r} is shorter than one step h = {h!r}")
     return n
 
 
 METHODS = ("euler", "rk4")
+#: Where each scheme stops being stable on the real axis, as h times the decay rate of the plant's
+#: friction (mu/m for the velocities, psi/J for the turn rate): forward Euler needs h mu/m < 2,
+#: classical RK4 h mu/m < 2.785. Past it, friction alone makes the velocity grow every step.
+STABILITY = {"euler": 2.0, "rk4": 2.785293563405282}
+
+
+def check_step(h: float, robot: Robot, method: str = "euler") -> float:
+    """`h` if the scheme is stable for the plant's friction (eq 5), else a ValueError naming the limit.
+
+    >>> check_step(0.01, KELLY)
+    0.01
+    """
+    h = positive("h", h)
+    c = STABILITY[method]
+    scheme = ("forward Euler (eqs 29-32)" if method == "euler" else "RK4") + " on the Kelly plant"
+    if robot.mu > 0.0:   # the VARP friction beta is matched to mu (eq 3 against eq 5)
+        check_stable_step("h", h, c * robot.m / robot.mu, scheme,
+                          f"{c:g} m/mu (m = {robot.m:g} kg, mu = beta = {robot.mu:g} kg/s)")
+    if robot.psi > 0.0:
+        check_stable_step("h", h, c * robot.J / robot.psi, scheme,
+                          f"{c:g} J/psi (J = {robot.J:g} kg m^2, psi = {robot.psi:g} kg m^2/s)")
+    return h
+
+
+def check_run(t_final: float, h: float, robot: Robot, method: str = "euler") -> int:
+    """The number of steps of a run of t_final at step h, once the step is stable (`check_step`) and
+    the run's table fits in memory (`varp._checks.check_memory`)."""
+    steps = n_steps(positive("t_final", t_final), check_step(h, robot, method))
+    check_memory("t_final / h", steps, (steps + 1) * len(COLUMNS) * 8 * 2,
+                 f"the run's table of {len(COLUMNS)} columns per step")
+    return steps
 
 
 def _euler_step(terms, alpha, robot, state, h, rate):
@@ -234,10 +277,10 @@ def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: flo
     alpha = positive("alpha", alpha)
     t_final = positive("t_final", t_final)
     h = positive("h", h)
+    steps = check_run(t_final, h, robot, method)
     theta0 = finite_real("theta0", theta0)
     state = (*check_start(sources, start), finite_real("u0", u0), finite_real("v0", v0),
              theta0, finite_real("omega0", omega0))
-    steps = n_steps(t_final, h)
     terms = planar_terms(sources)
 
     out = np.empty((steps + 1, len(COLUMNS)))

@@ -42,6 +42,8 @@ class KellyReport(ClaimsReport):
     def __init__(self, experiment: str = "all", overrides: dict | None = None, figures_dir=None,
                  method: str = "euler"):
         super().__init__(kelly_rows(), KELLY_CLAIMS, "kelly", overrides, figures_dir, method)
+        if not isinstance(experiment, str):
+            raise ValueError(f"experiment must be 'all' or a row of {KELLY_TABLE.name}, got {experiment!r}")
         if experiment == "all":
             if self.overrides:
                 raise ValueError(f"overrides {sorted(self.overrides)} need a single experiment, "

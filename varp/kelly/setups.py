@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from .._checks import nonnegative
 from ..paths import DATA
 from ..potentials import Source
 from ..tables import pick, read_table, spread, with_overrides
@@ -99,7 +100,7 @@ def kelly_setup(experiment: str, overrides: dict | None = None, path=KELLY_TABLE
     lr = spread(row["lr_O"], n, "lr_O", where) if n else ()
     obstacles = tuple(Source((x, y), Cr=c, lr=length)
                       for x, y, c, length in zip(row["obstacles_x"], row["obstacles_y"], Cr, lr))
-    robot = model.KELLY.with_(mu=row["beta"], psi=row["psi"])
+    robot = model.KELLY.with_(mu=nonnegative("beta", row["beta"]), psi=nonnegative("psi", row["psi"]))
     setup = KellySetup(experiment=experiment, row=row, target=target, obstacles=obstacles,
                        start=(row["start_x"], row["start_y"]),
                        theta0=math.radians(row["theta0_deg"]), alpha=row["alpha"],
@@ -112,5 +113,5 @@ def kelly_setup(experiment: str, overrides: dict | None = None, path=KELLY_TABLE
     for name in ("alpha", "t_final", "h"):
         if getattr(setup, name) <= 0:
             raise ValueError(f"{name} must be > 0, got {getattr(setup, name)!r} ({where})")
-    model.n_steps(setup.t_final, setup.h)
+    model.check_run(setup.t_final, setup.h, setup.robot, method)
     return setup

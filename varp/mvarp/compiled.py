@@ -28,11 +28,11 @@ import pandas as pd
 from numba import njit
 
 from .. import batch as B
-from .._checks import non_finite_state, nonnegative, positive, positive_int
+from .._checks import check_stable_step, non_finite_state, nonnegative, positive, positive_int
 from ..manifolds import Sphere, aimed_velocity, latlon_to_point
 from ..manifolds.compiled import s2_dist, s2_exp, s2_log, s2_transport
 from ..potentials import slope_columns
-from .model import METHODS, columns
+from .model import METHODS, check_run, columns
 from .setups import SphereSetup
 
 #: The columns of data/sphere_experiments.csv that a batch can vary per trajectory.
@@ -211,6 +211,7 @@ def _sphere_chunk(x_init, v_init, alpha, src, mu, h, steps, heun, arrival_radius
 
 def _sphere_arrays(setup, vary: dict, n: int):
     """Initial points and velocities (n, 3), alpha (n,) and source tables (n, S, 7) of an S^2 batch."""
+    B.check_batch_memory(n, len(setup.sources), 7)
     where = f"mvarp.compiled.batch (panel {setup.panel})"
     S2 = setup.manifold
     if not (isinstance(S2, Sphere) and S2.dim == 2):
@@ -292,6 +293,8 @@ def batch(setup, vary: dict | None = None, *, arrival_radius: float, capture_rad
         stop_on, workers, chunk_size, client, progress, arrival_radius, collision_radius)
     capture_radius = nonnegative("capture_radius", capture_radius)
     steps = positive_int("steps", setup.steps if steps is None else steps)
+    check_stable_step("h", positive("h", setup.h), 2.0 / positive("mu", setup.mu), "eq 52 (and of the Heun step)",
+                      "2/mu")
     vary, n = B.check_vary(vary, VARY, "sphere")
     h = positive("h", setup.h)
     mu = positive("mu", setup.mu)
@@ -325,8 +328,7 @@ def trajectory(setup):
         raise ValueError(f"setup must be a varp.mvarp.setups.SphereSetup, got {setup!r}")
     if setup.method not in METHODS:
         raise ValueError(f"setup.method must be one of {METHODS}, got {setup.method!r}")
-    steps = positive_int("steps", setup.steps)
-    h = positive("h", setup.h)
+    steps, h, _ = check_run(setup.steps, setup.h, setup.mu, 3)
     x0, v0, alpha, src = _sphere_arrays(setup, {}, 1)
     out = np.empty((steps + 1, 8))
     failed = _sphere_record(x0, v0, alpha, src, positive("mu", setup.mu), h, steps,

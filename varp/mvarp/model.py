@@ -33,11 +33,21 @@ the same scheme on S^2 in compiled loops, for batches and long runs.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 
-from .._checks import NonFiniteValue, finite_vector, non_finite_state, positive, positive_int
-from ..manifolds import Manifold
+from .._checks import (
+    NonFiniteValue,
+    check_memory,
+    check_stable_step,
+    finite_vector,
+    non_finite_state,
+    positive,
+    positive_int,
+)
+from ..manifolds import Manifold, Sphere
 from ..potentials import Source, check_sources, profile
 
 __all__ = ["Source", "ControlField", "control_field", "potential", "simulate", "heun_step", "columns", "METHODS"]
@@ -176,6 +186,52 @@ def _check_start(manifold: Manifold, sources, x0) -> None:
 METHODS = ("euler", "heun")
 
 
+#: The longest step on a sphere the scheme is trusted with: a step of 2.5 rad keeps 1 + x.y >= 0.2 in
+#: eq 53's transport, so its rounding is amplified at most fivefold; near pi the step's end approaches
+#: the antipode, where transport is undefined.
+MAX_SPHERE_STEP = 2.5
+
+
+def check_resolution(manifold: Manifold, sources, alpha: float, mu: float, h: float, speed: float = 0.0) -> None:
+    """Refuse a step that could span more than MAX_SPHERE_STEP rad on a sphere.
+
+    The speed of eq 52 is bounded a priori: |u| <= F = alpha + sum_j C_j/l_j (eq 42, each exponential
+    is at most 1), and v' = P((1 - h mu) v + h u) gives |v^k| <= V = max(|v^0|, h F / (1 - |1 - h mu|)).
+    A step spans at most h V; on a sphere that must stay below MAX_SPHERE_STEP. The paper's panels
+    stay below 0.2 rad at h = 0.01 (the largest bound is Fig 20's).
+    """
+    if not isinstance(manifold, Sphere):
+        return
+    pulls = [(abs(c) / length, j, c_name, c, l_name, length) for j, src in enumerate(sources)
+             for c_name, l_name in (("Ca", "la"), ("Cr", "lr"))
+             for c, length in [(getattr(src, c_name), getattr(src, l_name))] if c]
+    F = alpha + sum(p[0] for p in pulls)
+    contraction = min(h * mu, 2.0 - h * mu)      # 1 - |1 - h mu|, without its rounding to 0
+    V = max(speed, h * F / contraction) if contraction > 0.0 else math.inf
+    if h * V > MAX_SPHERE_STEP:
+        steepest = ""
+        if pulls:
+            _, j, c_name, c, l_name, length = max(pulls)
+            steepest = f"; the largest pull is sources[{j}] ({c_name} = {c!r}, {l_name} = {length!r})"
+        raise ValueError(f"h = {h!r} is too coarse for these forces on {manifold!r}: the speed can reach "
+                         f"max(|v0| = {speed:.3g}, h F/(1 - |1 - h mu|)) = {V:.3g}, with F = alpha + sum C/l = "
+                         f"{F:.3g} (alpha = {alpha!r}{steepest}), so one step could span h V = {h * V:.3g} rad, "
+                         f"more than {MAX_SPHERE_STEP} rad; use a smaller h, or a smaller alpha, C or speed")
+
+
+def check_run(steps, h, mu, k: int) -> tuple[int, float, float]:
+    """(steps, h, mu) checked: h mu < 2, where eq 52's factor (1 - h mu) and the Heun step stay
+    stable (past it, friction alone makes |v| grow every step), and a table of steps + 1 rows of
+    2 + 2k numbers that fits in memory (`varp._checks.check_memory`)."""
+    mu = positive("mu", mu)
+    h = positive("h", h)
+    steps = positive_int("steps", steps)
+    check_stable_step("h", h, 2.0 / mu, "eq 52 (and of the Heun step)", "2/mu")
+    check_memory("steps", steps, (steps + 1) * (2 + 2 * k) * 8 * 2,
+                 f"the run's table of {2 + 2 * k} columns per step")
+    return steps, h, mu
+
+
 def heun_step(manifold: Manifold, field: "ControlField", mu: float, h: float, x, v):
     """One step of the geodesic Heun (explicit trapezoidal) scheme: second order, not in the paper.
 
@@ -246,13 +302,12 @@ def simulate(manifold: Manifold, sources, x0, v0, alpha: float, mu: float, steps
     """
     manifold = _check_manifold(manifold)
     field = ControlField(manifold, sources, alpha)
-    mu = positive("mu", mu)
-    h = positive("h", h)
-    steps = positive_int("steps", steps)
+    steps, h, mu = check_run(steps, h, mu, manifold.ambient_dim)
     if not isinstance(method, str) or method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     x = manifold.check_point("x0", x0)
     v = manifold.check_tangent("v0", x, finite_vector("v0", v0, dim=manifold.ambient_dim))
+    check_resolution(manifold, field.sources, field.alpha, mu, h, float(manifold.norm(x, v)))
     _check_start(manifold, field.sources, x)
 
     k = manifold.ambient_dim

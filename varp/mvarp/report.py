@@ -12,6 +12,7 @@ import numpy as np
 import pandas as pd
 
 from .. import claims as C
+from .._checks import positive, whole_number
 from ..io import save_figure
 from ..paths import DATA
 from .figures import sphere_figure
@@ -19,6 +20,16 @@ from .metrics import metrics
 from .setups import SPHERE_TABLE, figure_of, sphere_rows, sphere_setup
 
 SPHERE_CLAIMS = DATA / "sphere_claims.csv"
+
+def check_robustness(seeds, spread) -> tuple[int, float]:
+    """The robustness study's parameters: a number of draws >= 0 and a spread in (0, 1)."""
+    seeds = whole_number("robustness_seeds", seeds, 0)
+    spread = positive("robustness_spread", spread)
+    if spread >= 1.0:
+        raise ValueError(f"robustness_spread must be below 1 (a factor in [1 - spread, 1 + spread] "
+                         f"must stay > 0), got {spread!r}")
+    return seeds, spread
+
 
 def perturbation_factors(names, seed: int, spread: float = 0.05) -> dict:
     """Independent factors U[1 - spread, 1 + spread] for the named parameters (seeded)."""
@@ -66,6 +77,9 @@ class SphereReport(C.ClaimsReport):
                  method: str = "euler"):
         super().__init__(sphere_rows(), SPHERE_CLAIMS, "sphere", overrides, figures_dir, method)
         figures = sorted({figure_of(p) for p in self.rows})
+        if not isinstance(experiment, str):
+            raise ValueError(f"experiment must be 'all', a figure or a panel of {SPHERE_TABLE.name}, "
+                             f"got {experiment!r}")
         if experiment == "all":
             if self.overrides:
                 raise ValueError(f"overrides {sorted(self.overrides)} need a figure or a panel, "

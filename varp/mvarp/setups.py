@@ -15,7 +15,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .._checks import positive_int
 from ..manifolds import Sphere, aimed_velocity, latlon_to_point
 from ..paths import DATA
 from ..potentials import Source
@@ -113,6 +112,7 @@ def sphere_setup(panel: str, overrides: dict | None = None, path=SPHERE_TABLE,
                         x0=tuple(x0), v0=tuple(v0), alpha=row["alpha"], mu=row["mu"],
                         steps=row["steps"], h=row["h"], overrides=applied, method=method)
     # One step checks every value exactly as the full run will (points, tangency, antipodes, ...).
-    positive_int("steps", setup.steps)
+    model.check_run(setup.steps, setup.h, setup.mu, S2.ambient_dim)
+    model.check_resolution(S2, setup.sources, setup.alpha, setup.mu, setup.h, abs(row["speed0"]))
     model.simulate(S2, setup.sources, setup.x0, setup.v0, setup.alpha, setup.mu, 1, setup.h)
     return setup

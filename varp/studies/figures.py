@@ -102,6 +102,13 @@ def _outcome_image(ax, m, extent, **kwargs) -> None:
         ax.plot([], [], "s", color=COLOURS[c], ms=9, label=f"{c} ({percent(counts[c])})")
 
 
+def _interpolated(m) -> str:
+    """A panel title's note on an adaptive map: how many cells were run (the others interpolated)."""
+    if m.computed.all():
+        return ""
+    return f" ({100 * m.computed.mean():.0f} % of cells run, the others interpolated)"
+
+
 def basin(m, title: str) -> Figure:
     """Outcome and arrival-time maps of a Kelly basin (`varp.studies.maps.OutcomeMap`), with the
     obstacles, the target and the figure's own run."""
@@ -130,7 +137,7 @@ def basin(m, title: str) -> Figure:
         ax.set_ylabel("start y (m)")
     axes[0].legend(loc="upper left", fontsize=8, framealpha=0.9)
     axes[0].set_title("outcome from each start (dashed: obstacles' l_r)", fontsize=10)
-    axes[1].set_title("arrival time", fontsize=10)
+    axes[1].set_title("arrival time" + _interpolated(m), fontsize=10)
     fig.suptitle(f"{title}: {m.shape[0]} x {m.shape[1]} starts, t_f = {setup.t_final:g} s")
     return fig
 
@@ -162,6 +169,6 @@ def regimes(m, other, other_name, panels, rows: dict) -> Figure:
         ax.set_ylabel("target's attraction C_a")
     axes[0].legend(loc="upper left", fontsize=8, framealpha=0.9)
     axes[0].set_title("regime after 5000 steps of eq 52 (h = 0.01)", fontsize=10)
-    axes[1].set_title("how far from the target it ends up", fontsize=10)
+    axes[1].set_title("how far from the target it ends up" + _interpolated(m), fontsize=10)
     fig.suptitle(f"S²-VARP, Figures 15-16: {m.shape[0]} x {m.shape[1]} values of (alpha, C_a)")
     return fig

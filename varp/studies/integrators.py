@@ -35,7 +35,7 @@ from scipy.integrate import solve_ivp
 
 from .. import batch
 from .. import claims as C
-from .._checks import positive
+from .._checks import MAX_MAGNITUDE, flag, folder, names_in, positive, positive_int, positive_list
 from ..kelly import compiled as kelly_compiled
 from ..kelly import model as kelly_model
 from ..kelly.metrics import metrics as kelly_metrics
@@ -64,7 +64,10 @@ def kelly_at(experiment: str, h: float, method: str = "euler", overrides: dict |
 def sphere_steps(row: dict, h: float) -> int:
     """Steps at h covering the same time as the panel's own steps at its own h (steps x h)."""
     h = positive("h", h)
-    n = int(round(row["steps"] * row["h"] / h))
+    ratio = row["steps"] * row["h"] / h
+    if not ratio <= MAX_MAGNITUDE:
+        raise ValueError(f"h = {h!r} needs {ratio!r} steps for the panel's time, beyond {MAX_MAGNITUDE:g}")
+    n = int(round(ratio))
     if n < 1:
         raise ValueError(f"h = {h!r} is longer than the whole run ({row['steps']} x {row['h']})")
     return n
@@ -374,3 +377,53 @@ def at_most(x: float) -> str:
     '< 1e-11'
     """
     return f"< 1e{int(np.ceil(np.log10(x)))}" if x > 0 else "0"
+
+
+# --------------------------------------------------------------------------------------------------
+# the notebook's parameters, checked before anything runs
+# --------------------------------------------------------------------------------------------------
+
+def check_parameters(*, figures_dir, workers, kelly_smooth, kelly_rough, euler_h, rk4_h, ivp_rtol,
+                     error_floor, sphere_runs, sphere_h, sphere_h_ref, fine_h, loop_h,
+                     compiled_sphere) -> None:
+    """Every parameter of notebook 05, checked: a ValueError naming the first bad one.
+
+    Every run the notebook will make is checked as its set-up would check it (a stable step, a
+    table that fits in memory), so a bad step size stops the notebook here, not an hour later.
+    """
+    folder("figures_dir", figures_dir)
+    positive_int("workers", workers)
+    flag("compiled_sphere", compiled_sphere)
+    kelly = list(kelly_rows())
+    sphere = sphere_rows()
+    names_in("kelly_smooth", kelly_smooth, kelly)
+    names_in("kelly_rough", kelly_rough, kelly)
+    for name in ("ivp_rtol", "error_floor", "sphere_h_ref"):
+        positive(name, locals()[name])
+    if not isinstance(sphere_runs, dict) or not sphere_runs:
+        raise ValueError(f"sphere_runs must be a dict {{panel: duration}}, got {sphere_runs!r}")
+    names_in("sphere_runs", list(sphere_runs), list(sphere))
+    for panel, duration in sphere_runs.items():
+        positive(f"sphere_runs[{panel!r}]", duration)
+    steps = {"euler_h": ("euler", positive_list("euler_h", euler_h)),
+             "rk4_h": ("rk4", positive_list("rk4_h", rk4_h)),
+             "fine_h": ("euler", positive_list("fine_h", fine_h)),
+             "loop_h": ("euler", positive_list("loop_h", loop_h))}
+    for name, (method, hs) in steps.items():
+        experiments = kelly if name in ("fine_h", "loop_h") else kelly_smooth + kelly_rough
+        for h in hs:
+            for e in experiments:
+                try:
+                    kelly_at(e, h, method)
+                except ValueError as err:
+                    raise ValueError(f"{name} = {h!r} (experiment {e}): {err}") from None
+    for name, hs in (("sphere_h", positive_list("sphere_h", sphere_h)), ("fine_h", fine_h), ("loop_h", loop_h),
+                     ("sphere_h_ref", [sphere_h_ref])):
+        panels = list(sphere_runs) if name in ("sphere_h", "sphere_h_ref") else list(sphere)
+        for h in hs:
+            for p in panels:
+                row = sphere[p]
+                try:
+                    sphere_at(p, h, "euler")
+                except ValueError as err:
+                    raise ValueError(f"{name} = {h!r} (panel {p}): {err}") from None

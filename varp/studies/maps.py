@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .._checks import positive_int
+from .._checks import check_memory, choice, flag, folder, positive, positive_int
 from ..kelly import compiled as kelly_compiled
 from ..kelly.metrics import lateral_deviation
 from ..kelly.setups import kelly_setup
@@ -23,6 +23,7 @@ from ..mvarp import compiled as sphere_compiled
 from ..mvarp.setups import sphere_setup
 from ..paths import DATA
 from ..tables import read_table
+from .adaptive import refine
 
 MAPS_SCHEMA = {
     "model": "str",            # kelly (start points) or sphere (parameters)
@@ -37,6 +38,8 @@ MAPS_SCHEMA = {
     "collision_radius": "float",  # collided: within this distance of an obstacle (m or rad)
     "capture_radius": "floats",   # sphere: 'reaches' also needs to be held within this to the end
     "far_radius": "floats",    # sphere: 'wanders' if the median distance over the second half exceeds this
+    "coarse_cells": "int",     # spacing of the coarse lattice the adaptive map starts from (cells)
+    "margin": "int",           # blocks round a block that must share its outcome before it is filled
 }
 MAPS_DESCRIPTIVE = ("model", "experiment", "x_param", "y_param")
 KELLY_CATEGORIES = ("reached", "trapped", "collided")
@@ -96,16 +99,20 @@ class OutcomeMap:
     """A map of outcomes: `labels[iy, ix]` is the outcome of the batch at (x[ix], y[iy]).
 
     Attributes: name, row (of data/maps.csv), setup (the experiment), x, y (cell centres),
-    x_param, y_param, labels, categories, table (the batch's summary rows, row-major over (y, x)).
+    x_param, y_param, labels, categories, table (one row per cell, row-major over (y, x): the
+    batch's summary where the cell was run, its numeric columns interpolated where it was not),
+    computed (cells run), work (trajectory-steps run).
     """
 
-    def __init__(self, name, row, setup, x, y, labels, categories, table):
+    def __init__(self, name, row, setup, x, y, labels, categories, table, computed=None, work=None):
         self.name, self.row, self.setup = name, row, setup
         self.x, self.y = x, y
         self.x_param, self.y_param = row["x_param"], row["y_param"]
         self.labels = labels
         self.categories = categories
         self.table = table
+        self.computed = np.ones(labels.shape, dtype=bool) if computed is None else computed
+        self.work = work
 
     @property
     def shape(self) -> tuple:
@@ -142,10 +149,26 @@ class OutcomeMap:
         return label, (float(np.mean(self.labels[inside] == label)) if n else float("nan")), n
 
 
+def trajectory_steps(table: pd.DataFrame, h: float | None = None) -> np.ndarray:
+    """The steps each trajectory of a batch ran: t_end / h + 1 (Kelly) or last_step + 1 (S^2)."""
+    if "last_step" in table:
+        return table["last_step"].to_numpy(dtype=float) + 1.0
+    return np.round(table["t_end"].to_numpy(dtype=float) / h) + 1.0
+
+
+def agreement(m: OutcomeMap, brute: OutcomeMap) -> dict:
+    """How an adaptive map compares with the brute-force map of the same grid."""
+    return {"map": m.name, "cells": m.labels.size, "cells run": int(m.computed.sum()),
+            "share of cells run": round(float(m.computed.mean()), 3),
+            "trajectory-steps": int(m.work), "share of brute-force steps": round(m.work / brute.work, 3),
+            "cells agreeing with brute force": round(float(np.mean(m.labels == brute.labels)), 4)}
+
+
 def outcome_map(name: str, grid_n: int | None = None, full_size: bool = False, method: str | None = None,
-                *, client=None, workers: int = 2, chunk_size: int | None = None,
-                progress: bool | None = None, path=None) -> OutcomeMap:
-    """Run the map `name` of data/maps.csv: a grid_n x grid_n batch, every cell classified.
+                *, adaptive: bool = True, coarse: int | None = None, margin: int | None = None, client=None,
+                workers: int = 2, chunk_size: int | None = None, progress: bool | None = None,
+                path=None) -> OutcomeMap:
+    """Run the map `name` of data/maps.csv: a grid_n x grid_n grid of runs, every cell classified.
 
     Parameters
     ----------
@@ -155,6 +178,14 @@ def outcome_map(name: str, grid_n: int | None = None, full_size: bool = False, m
         Cells per side; default the row's ci_grid_n, or its grid_n when `full_size`.
     method : str, optional
         The integrator (default the experiment's: forward Euler; "rk4" or "heun" to compare).
+    adaptive : bool
+        Run a coarse lattice and refine only where outcomes differ (`varp.studies.adaptive.refine`);
+        False runs every cell (brute force).
+    coarse : int, optional
+        The coarse lattice's spacing in cells (default: the row's coarse_cells).
+    margin : int, optional
+        Blocks round a block that must share its outcome before it is filled (see `refine`;
+        default: the row's margin).
     client, workers, chunk_size, progress
         As in `varp.kelly.compiled.batch`.
     """
@@ -164,6 +195,9 @@ def outcome_map(name: str, grid_n: int | None = None, full_size: bool = False, m
     row = rows[name]
     n = row["grid_n"] if full_size else row["ci_grid_n"]
     n = n if grid_n is None else positive_int("grid_n", grid_n)
+    coarse = int(row["coarse_cells"]) if coarse is None else positive_int("coarse", coarse)
+    margin = int(row["margin"]) if margin is None else margin
+    check_memory("grid_n", n, n * n * 600 * 2, f"the {n} x {n} cells' runs and summary rows")
     xs, ys = map_axes(row, n)
     X, Y = np.meshgrid(xs, ys)
     vary = {row["x_param"]: X.ravel(), row["y_param"]: Y.ravel()}
@@ -177,20 +211,44 @@ def outcome_map(name: str, grid_n: int | None = None, full_size: bool = False, m
             sy = vary.get("start_y", setup.start[1])
             bearing = np.degrees(np.arctan2(ty - sy, tx - sx))
             vary["theta0_deg"] = np.broadcast_to(bearing + row["aim_offset_deg"][0], X.size).copy()
-        table = kelly_compiled.batch(setup, vary, arrival_radius=row["arrival_radius"],
-                      collision_radius=row["collision_radius"], **options)
-        labels, categories = classify_kelly(table), KELLY_CATEGORIES
+        categories, numeric = KELLY_CATEGORIES, ("arrival_time",)
+        seeds = _starts_in_obstacles(setup, row, vary) if row["x_param"] == "start_x" else ()
+
+        def run(cells):
+            table = kelly_compiled.batch(setup, {k: v[cells] for k, v in vary.items()},
+                                         arrival_radius=row["arrival_radius"],
+                                         collision_radius=row["collision_radius"], **options)
+            return classify_kelly(table), table
     else:
         if not row["capture_radius"] or not row["far_radius"]:
             raise ValueError(f"data/maps.csv (map {name}): a sphere map needs capture_radius and far_radius")
         setup = sphere_setup(row["experiment"], method=method or "euler")
         steps = int(row["steps"][0]) if row["steps"] else None
-        table = sphere_compiled.batch(setup, vary, arrival_radius=row["arrival_radius"],
-                       capture_radius=row["capture_radius"][0],
-                       collision_radius=row["collision_radius"], steps=steps, **options)
-        labels = classify_sphere(table, row["capture_radius"][0], row["far_radius"][0])
-        categories = SPHERE_CATEGORIES if (labels == "collided").any() else SPHERE_CATEGORIES[:3]
-    return OutcomeMap(name, row, setup, xs, ys, labels.reshape(n, n), categories, table)
+        categories, numeric = SPHERE_CATEGORIES, ("median_distance_second_half",)
+        seeds = ()
+
+        def run(cells):
+            table = sphere_compiled.batch(setup, {k: v[cells] for k, v in vary.items()},
+                                          arrival_radius=row["arrival_radius"],
+                                          capture_radius=row["capture_radius"][0],
+                                          collision_radius=row["collision_radius"], steps=steps, **options)
+            return classify_sphere(table, row["capture_radius"][0], row["far_radius"][0]), table
+    grid = refine(n, run, numeric, coarse=coarse if adaptive else 1, margin=margin, seeds=seeds)
+    labels = grid.labels.astype(object)
+    if row["model"] == "sphere" and not (labels == "collided").any():
+        categories = SPHERE_CATEGORIES[:3]
+    work = float(trajectory_steps(grid.table[grid.table["computed"]], getattr(setup, "h", None)).sum())
+    return OutcomeMap(name, row, setup, xs, ys, labels, categories, grid.table, grid.computed, work)
+
+
+def _starts_in_obstacles(setup, row, vary) -> np.ndarray:
+    """The cells of a map of start points that start within the collision radius of an obstacle:
+    collided at step 0, known before any run, and islands too small for a coarse lattice to see."""
+    x, y = vary["start_x"], vary.get("start_y", np.full(len(vary["start_x"]), setup.start[1]))
+    inside = np.zeros(len(x), dtype=bool)
+    for o in setup.obstacles:
+        inside |= np.hypot(x - o.position[0], y - o.position[1]) <= row["collision_radius"]
+    return np.flatnonzero(inside)
 
 
 def behind_barrier(m: OutcomeMap) -> np.ndarray:
@@ -230,3 +288,39 @@ def panel_regimes(m: OutcomeMap, other: OutcomeMap | None, other_name: str | Non
             entry[f"regime ({other_name})"] = other.label_at(a, c)
         table.append(entry)
     return pd.DataFrame(table)
+
+
+def check_parameters(*, figures_dir, full_size, grid_n, workers, scheduler, sphere_compare, near_radius,
+                     near_fraction, adaptive, compare_brute_force, path=None) -> None:
+    """Every parameter of notebook 06, checked: a ValueError naming the first bad one."""
+    folder("figures_dir", figures_dir)
+    flag("full_size", full_size)
+    flag("adaptive", adaptive)
+    flag("compare_brute_force", compare_brute_force)
+    positive_int("workers", workers)
+    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
+        raise ValueError(f"scheduler must be the address of a Dask scheduler (text) or None, got {scheduler!r}")
+    if sphere_compare is not None:
+        choice("sphere_compare", sphere_compare, sphere_compiled.METHODS)
+    positive("near_radius", near_radius)
+    positive("near_fraction", near_fraction)
+    rows = map_rows(path)
+    for name, row in rows.items():
+        n = row["grid_n"] if full_size else row["ci_grid_n"]
+        n = n if grid_n is None else positive_int("grid_n", grid_n)
+        check_memory("grid_n", n, n * n * 600 * 2, f"the {n} x {n} cells' runs and summary rows")
+
+
+def dask_client(scheduler):
+    """None for no scheduler, else a `dask.distributed.Client` of the scheduler at that address."""
+    if scheduler is None:
+        return None
+    from distributed import Client
+
+    return Client(scheduler)
+
+
+def map_table(path=None) -> pd.DataFrame:
+    """The rows of data/maps.csv in short: what each map varies, over what, at which sizes and radii."""
+    return pd.DataFrame(map_rows(path)).T[["model", "experiment", "x_param", "x_min", "x_max", "y_param", "y_min",
+                                           "y_max", "grid_n", "ci_grid_n", "arrival_radius", "collision_radius"]]

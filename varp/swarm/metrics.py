@@ -16,7 +16,7 @@ import math
 import numpy as np
 from scipy.sparse.csgraph import connected_components
 
-from .._checks import positive
+from .._checks import check_memory, positive
 from .model import SwarmRun, check_positions
 
 #: The regimes `classify` returns.
@@ -39,6 +39,7 @@ def radius_of_gyration(x) -> np.ndarray:
 def nearest_neighbour_distance(x) -> float:
     """Mean over particles of the distance to the nearest other particle, for one frame x (N, 2)."""
     x = check_positions("x", x)
+    check_memory("N", len(x), 4 * len(x) ** 2 * 8, "the N x N pair distances")
     d2 = ((x[:, None, :] - x[None, :, :]) ** 2).sum(axis=-1)
     np.fill_diagonal(d2, np.inf)
     return float(np.sqrt(d2.min(axis=1)).mean())
@@ -48,6 +49,7 @@ def largest_group_fraction(x, cutoff) -> float:
     """Fraction of the particles in the largest group, two particles being linked when closer than
     `cutoff` (groups are the connected components of that graph), for one frame x (N, 2)."""
     x = check_positions("x", x)
+    check_memory("N", len(x), 4 * len(x) ** 2 * 8, "the N x N pair distances")
     cutoff = positive("cutoff", cutoff)
     d2 = ((x[:, None, :] - x[None, :, :]) ** 2).sum(axis=-1)
     _, label = connected_components(d2 < cutoff * cutoff, directed=False)

@@ -38,7 +38,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._checks import finite_array, finite_real, finite_vector, non_finite_state, nonnegative, positive, positive_int
+from .._checks import (
+    check_memory,
+    check_stable_step,
+    finite_array,
+    finite_real,
+    finite_vector,
+    non_finite_state,
+    nonnegative,
+    positive,
+    positive_int,
+)
 from ..potentials import check_magnitudes, profile, slope_columns
 from .compiled import _integrate, _potential_forces
 
@@ -160,8 +170,11 @@ def simulate(x0, v0, steps, h, *, alpha, beta, Ca, la, Cr, lr, mass=1.0, record_
     record_every = positive_int("record_every", record_every)
     Ca, la, Cr, lr = check_potential(Ca, la, Cr, lr)
     k_a, l_a, k_r, l_r = slope_terms(Ca, la, Cr, lr)
-
+    # friction alone: v_{n+1} = (1 - h beta/m) v_n, which grows unless h < 2 m/beta
+    check_stable_step("h", h, 2.0 * mass / beta, "the semi-implicit Euler step of eq 1", "2 m/beta")
     frames = steps // record_every + 1
+    check_memory("steps / record_every", frames, 2 * frames * x.size * 8,
+                 f"the recorded frames of {x.shape[0]} positions and velocities")
     xs = np.empty((frames,) + x.shape)
     vs = np.empty((frames,) + x.shape)
     failed = _integrate(x, v, steps, h, alpha, beta, mass, k_a, l_a, k_r, l_r, record_every, xs, vs)
@@ -247,6 +260,7 @@ def random_initial_conditions(N, seed, *, box=10.0, speed=1.0, drift=(0.0, 0.0))
     N = positive_int("N", N)
     if N < 2:
         raise ValueError(f"N must be >= 2, got {N!r}")
+    check_memory("N", N, 8 * N * 2 * 8, "the initial positions and velocities")
     seed = seed_value(seed)
     box = positive("box", box)
     speed = nonnegative("speed", speed)

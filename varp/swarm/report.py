@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 
 from .. import claims
+from .._checks import folder, positive_int
 from ..batch import run_threads
 from ..io import save_figure
 from ..paths import DATA, FIGURES
@@ -89,8 +90,11 @@ class SwarmReport:
     def __init__(self, figures_dir, *, N=None, steps=None, seed=None, C=None, l=None, workers: int = 2):
         self.exps = load_experiments()
         self.limits = regime_limits()
-        self.workers = workers
+        self.workers = positive_int("workers", workers)
+        figures_dir = folder("figures_dir", figures_dir)
         self.figures_dir = Path(figures_dir) if figures_dir is not None else None
+        if steps is not None:
+            steps = positive_int("steps", steps)
         self.overrides = {k: v for k, v in dict(N=N, steps=steps, seed=seed, C=C, l=l).items()
                           if v is not None}
         # Overrides change the runs, so such a run must not write the committed figures.

@@ -7,6 +7,7 @@ seeded random initial conditions; `regime_limits()` reads the limits `classify` 
 
 from __future__ import annotations
 
+from .._checks import check_memory, positive_int
 from ..paths import DATA, SETTINGS
 from ..tables import read_settings, read_table
 from .model import potential_from_ratios, random_initial_conditions
@@ -56,6 +57,12 @@ def experiment_job(exp: dict, *, N=None, C=None, l=None) -> dict:
                 raise ValueError(f"experiment {exp.get('experiment')!r}: {name} = {value!r} holds several "
                                  "values; pass one")
     N, C, l = (value[0] if isinstance(value, (list, tuple)) else value for value in (N, C, l))
+    # every run is summarised, and its metrics compare all pairs of particles
+    N = positive_int("N", N)
+    check_memory("N", N, 4 * N ** 2 * 8, "the N x N pair distances of its metrics")
+    steps = positive_int("steps", exp["steps"])
+    frames = steps // positive_int("record_every", exp["record_every"]) + 1
+    check_memory("steps", steps, 2 * frames * N * 2 * 8, f"the recorded frames of {N} positions and velocities")
     x0, v0 = random_initial_conditions(N, exp["seed"], box=exp["box"], speed=exp["speed"],
                                        drift=(exp["drift_x"], exp["drift_y"]))
     return dict(x0=x0, v0=v0, steps=exp["steps"], h=exp["h"], alpha=exp["alpha"], beta=exp["beta"],
