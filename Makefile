@@ -1,7 +1,7 @@
 # varp-report: the two commands a new user needs are `make figures` and `make test`.
 #
 #   make setup      build .venv from environment.txt (once; a stamp makes a second run a no-op)
-#   make figures    regenerate every figure through papermill (incremental, safe under -j2)
+#   make figures    regenerate every figure through papermill (incremental, on every core)
 #   make test       unit tests and doctests of varp, then nbval over the notebooks
 #   make notebooks  re-execute the committed notebooks in place (refreshes the outputs nbval checks)
 #   make lab        open JupyterLab on the notebooks
@@ -40,9 +40,7 @@ $(STAMP): environment.txt
 
 # ---------------------------------------------------------------- figures
 # Each table row is split into build/params/<table>/<id>.json, rewritten only when the row changed,
-# so editing one row reruns only that row's figure. Each figure is one papermill run writing into
-# build/staging/<id>/; the PNG is moved into figures/ only when the whole run (claims included)
-# succeeded, so a failed or interrupted run leaves the committed figure as it was.
+# so editing one row reruns only that row's figure (see run_batch below).
 # Each notebook depends on the shared core (varp/*.py) and on every module of the parts it uses, so
 # these lists follow the package's folders and cannot drift from the imports.
 CORE_SRC := $(wildcard varp/*.py) data/metric_settings.csv
@@ -74,13 +72,17 @@ MAPS_SRC := $(STUDY_SRC) data/maps.csv
 MAPS_NB := notebooks/06_maps.ipynb
 MAPS_FIGS := $(addprefix figures/maps_,basin_fig08.png basin_fig09.png sphere_alpha_Ca.png)
 
-FIGURES := $(KELLY_FIGS) $(SWARM_FIGS) $(SPHERE_FIGS) $(NUMERICS_FIGS) $(MAPS_FIGS)
+# Longest first, so that `make -j2` keeps both cores busy to the end.
+FIGURES := $(MAPS_FIGS) $(SWARM_FIGS) $(NUMERICS_FIGS) $(KELLY_FIGS) $(SPHERE_FIGS)
 # One `make figures` at a time in a tree: a second one, started while the first runs, stops at once
 # with a clear message instead of racing it for the same staging folders.
 FIGURES_LOCK := build/.figures.lock
+# `make figures` uses every core unless told otherwise (`make -j1 figures` gives the same bytes).
+JOBS ?= $(shell nproc 2>/dev/null || echo 1)
 figures: | $(STAMP)
 	@mkdir -p build
-	@rc=0; flock -n -E 75 $(FIGURES_LOCK) $(MAKE) --no-print-directory all-figures || rc=$$?; \
+	@rc=0; flock -n -E 75 $(FIGURES_LOCK) $(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(JOBS)) \
+	  all-figures || rc=$$?; \
 	  if [[ $$rc == 75 ]]; then echo "make figures: another make figures is running in this tree" \
 	    "(it holds $(FIGURES_LOCK)); wait for it to finish" >&2; fi; exit $$rc
 all-figures: $(FIGURES)
@@ -90,19 +92,37 @@ build/params/kelly/.split: data/kelly_experiments.csv $(CORE_SRC) varp/kelly/set
 	@touch $@
 $(KELLY_IDS:%=build/params/kelly/%.json): build/params/kelly/.split ;
 
-# $(call run_figure,ID,NOTEBOOK[,EXTRA]): one papermill run of NOTEBOOK for experiment ID (with EXTRA
-# papermill options), staged, then moved into figures/.
-define run_figure
-	@echo "==> figures/$(1).png (experiment $(1))"
-	@rm -rf build/staging/$(1) && mkdir -p build/staging/$(1) build/runs
-	@$(PAPERMILL) $(2) build/runs/$(1).ipynb -p experiment $(1) -p figures_dir ../build/staging/$(1) $(3) \
-	  || { echo "make figures: experiment $(1) failed; figures/$(1).png is unchanged (see build/runs/$(1).ipynb)" >&2; exit 1; }
-	@mv -f build/staging/$(1)/$(1).png figures/$(1).png
-	@rm -rf build/staging/$(1)
+# The figures of a table are made in two batches (every other row), so that `make -j2` runs them side
+# by side. A batch reruns only its stale figures (older than their rows' files in build/params/, than
+# the notebook or than its sources), all in one papermill run: one kernel start and one round of
+# imports for all of them, instead of one per figure. Each run writes into build/staging/<batch>/;
+# the PNGs are moved into figures/ only when the whole run (claims included) succeeded, so a failed
+# or interrupted run leaves the committed figures as they were.
+#
+# $(call run_batch,NAME,NOTEBOOK,IDS,SOURCES[,EXTRA]), with the target-specific PARAMS (the files of
+# an id's rows, % standing for the id).
+define run_batch
+	@stale=$$(for id in $(3); do f=figures/$$id.png; \
+	  if [[ ! -e $$f || -n $$(find $(subst %,$$id,$(PARAMS)) $(2) $(4) -newer $$f -print -quit 2>/dev/null) ]]; \
+	  then echo $$id; fi; done | tr '\n' ' '); stale=$${stale% }; \
+	if [[ -z $$stale ]]; then exit 0; fi; \
+	echo "==> figures of $$stale ($(2))"; \
+	rm -rf build/staging/$(1) && mkdir -p build/staging/$(1) build/runs; \
+	$(PAPERMILL) $(2) build/runs/$(1).ipynb -p experiment "$$stale" -p figures_dir ../build/staging/$(1) $(5) \
+	  || { echo "make figures: experiment $$stale failed; the figures are unchanged (see build/runs/$(1).ipynb)" >&2; \
+	       exit 1; }; \
+	for id in $$stale; do mv -f build/staging/$(1)/$$id.png figures/$$id.png; done; \
+	rm -rf build/staging/$(1)
 endef
 
-$(KELLY_FIGS): figures/%.png: build/params/kelly/%.json $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
-	$(call run_figure,$*,$(KELLY_NB))
+KELLY_BATCH_1 := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {if (n++ % 2 == 0) print $$1}' data/kelly_experiments.csv)
+KELLY_BATCH_2 := $(filter-out $(KELLY_BATCH_1),$(KELLY_IDS))
+$(KELLY_BATCH_1:%=figures/%.png) &: PARAMS = build/params/kelly/%.json
+$(KELLY_BATCH_1:%=figures/%.png) &: $(KELLY_BATCH_1:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
+	$(call run_batch,kelly_1,$(KELLY_NB),$(KELLY_BATCH_1),$(KELLY_SRC))
+$(KELLY_BATCH_2:%=figures/%.png) &: PARAMS = build/params/kelly/%.json
+$(KELLY_BATCH_2:%=figures/%.png) &: $(KELLY_BATCH_2:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
+	$(call run_batch,kelly_2,$(KELLY_NB),$(KELLY_BATCH_2),$(KELLY_SRC))
 
 # The sphere table has one row per panel (fig15a ... fig15d); a figure depends on its panels' rows.
 build/params/sphere/.split: data/sphere_experiments.csv $(CORE_SRC) varp/mvarp/setups.py | $(STAMP)
@@ -110,11 +130,18 @@ build/params/sphere/.split: data/sphere_experiments.csv $(CORE_SRC) varp/mvarp/s
 	@touch $@
 $(SPHERE_PANELS:%=build/params/sphere/%.json): build/params/sphere/.split ;
 
-define sphere_rule
-figures/$(1).png: $(filter build/params/sphere/$(1)%,$(SPHERE_PANELS:%=build/params/sphere/%.json)) $(SPHERE_NB) $(SPHERE_SRC) | $(STAMP)
-	$$(call run_figure,$(1),$(SPHERE_NB),-p robustness_seeds 0)
-endef
-$(foreach f,$(SPHERE_IDS),$(eval $(call sphere_rule,$(f))))
+# A figure's rows are its panels' (fig15a ... fig15d), or its own (fig16).
+SPHERE_BATCH_1 := $(wordlist 1,3,$(SPHERE_IDS))
+SPHERE_BATCH_2 := $(filter-out $(SPHERE_BATCH_1),$(SPHERE_IDS))
+sphere_rows_of = $(filter build/params/sphere/$(1)%,$(SPHERE_PANELS:%=build/params/sphere/%.json))
+$(SPHERE_BATCH_1:%=figures/%.png) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
+$(SPHERE_BATCH_1:%=figures/%.png) &: $(foreach f,$(SPHERE_BATCH_1),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
+                                     $(SPHERE_SRC) | $(STAMP)
+	$(call run_batch,sphere_1,$(SPHERE_NB),$(SPHERE_BATCH_1),$(SPHERE_SRC),-p robustness_seeds 0)
+$(SPHERE_BATCH_2:%=figures/%.png) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
+$(SPHERE_BATCH_2:%=figures/%.png) &: $(foreach f,$(SPHERE_BATCH_2),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
+                                     $(SPHERE_SRC) | $(STAMP)
+	$(call run_batch,sphere_2,$(SPHERE_NB),$(SPHERE_BATCH_2),$(SPHERE_SRC),-p robustness_seeds 0)
 
 # $(call run_group,NAME,NOTEBOOK,FIGURES[,EXTRA]): one papermill run that makes several figures.
 define run_group

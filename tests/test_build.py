@@ -52,6 +52,16 @@ def project_copy(tmp_path):
                         ignore=shutil.ignore_patterns("__pycache__"))
     (dst / ".venv").symlink_to(ROOT / ".venv")
     env = dict(os.environ, PYTHONPATH=str(dst))  # the copy's varp, not the original's
+    # Split the tables, then date the figures after everything, so that a test's own change makes
+    # stale exactly the figures it means to (a batch reruns only its stale figures).
+    subprocess.run(["make", "--no-print-directory", "build/params/kelly/.split", "build/params/sphere/.split"],
+                   cwd=dst, env=env, check=True, capture_output=True)
+    past = time.time() - 100
+    for path in dst.rglob("*"):
+        if path.is_file() and not path.is_symlink() and ".venv" not in path.parts:
+            os.utime(path, (past, past))
+    for fig in (dst / "figures").iterdir():
+        os.utime(fig, (past + 50, past + 50))
     return dst, env
 
 
@@ -81,11 +91,11 @@ def test_interrupted_figure_run_leaves_the_figure_whole(project_copy, sig):
     original = fig.read_bytes()
     text = _slow_fig02(dst)
     proc = _make(dst, env, "figures/fig02.png")
-    runs = dst / "build" / "runs" / "fig02.ipynb"
+    runs = dst / "build" / "runs"
     deadline = time.time() + 120
-    while not runs.exists() and time.time() < deadline:  # wait until papermill is under way
+    while not list(runs.glob("*.ipynb")) and time.time() < deadline:  # wait until papermill is under way
         time.sleep(0.2)
-    assert runs.exists(), proc.communicate()
+    assert list(runs.glob("*.ipynb")), proc.communicate()
     time.sleep(2.0)
     assert proc.poll() is None, "the slowed run ended before it could be interrupted"
     os.killpg(proc.pid, sig)  # Ctrl-C, or kill -9, to make and everything it started
@@ -111,14 +121,13 @@ def test_failed_figure_run_names_the_experiment_and_keeps_the_figure(project_cop
     proc = _make(dst, env, "figures/fig02.png")
     out, err = proc.communicate(timeout=300)
     assert proc.returncode != 0
-    assert "experiment fig02 failed" in err
+    assert "experiment fig02 failed" in err      # its batch ran fig02 alone: the only stale figure
     assert "alpha must be > 0, got -0.2" in out + err
     assert fig.read_bytes() == original
 
 
 def test_a_second_make_figures_is_refused_while_one_runs(project_copy):
     dst, env = project_copy
-    (dst / "build").mkdir()
     lock = dst / "build" / ".figures.lock"
     holder = subprocess.Popen(["flock", str(lock), "sleep", "60"], start_new_session=True)
     try:

@@ -29,7 +29,8 @@ class KellyReport(ClaimsReport):
     Parameters
     ----------
     experiment : str
-        "all", or one id of `data/kelly_experiments.csv` (e.g. "fig03").
+        "all", or one id of `data/kelly_experiments.csv` (e.g. "fig03"), or several separated by
+        spaces ("fig02 fig05").
     overrides : dict
         Parameter values that replace the table's (None entries are ignored). Only with one
         experiment; such a run must write its figures outside the committed `figures/`.
@@ -50,8 +51,16 @@ class KellyReport(ClaimsReport):
                                  "not experiment = 'all'")
             self.select(list(self.rows))
         else:
-            pick(self.rows, experiment, KELLY_TABLE)
-            self.select([experiment])
+            # one row, or several separated by spaces (make figures runs the stale rows together)
+            chosen = experiment.split()
+            if not chosen:
+                raise ValueError(f"experiment must be 'all' or rows of {KELLY_TABLE.name}, got {experiment!r}")
+            if self.overrides and len(chosen) > 1:
+                raise ValueError(f"overrides {sorted(self.overrides)} need a single experiment, "
+                                 f"not {len(chosen)}: {experiment!r}")
+            for e in chosen:
+                pick(self.rows, e, KELLY_TABLE)
+            self.select(chosen)
 
     def build_setup(self, exp, overrides):
         return kelly_setup(exp, overrides, method=self.method)

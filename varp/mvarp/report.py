@@ -63,7 +63,8 @@ class SphereReport(C.ClaimsReport):
     Parameters
     ----------
     experiment : str
-        "all", a figure ("fig15": all its panels) or one panel ("fig15d").
+        "all", a figure ("fig15": all its panels) or one panel ("fig15d"), or several of these
+        separated by spaces.
     overrides : dict
         Values replacing the table's for the selected panels (None entries are ignored); not with
         "all". Such a run must write its figures outside the committed `figures/`.
@@ -85,10 +86,13 @@ class SphereReport(C.ClaimsReport):
                 raise ValueError(f"overrides {sorted(self.overrides)} need a figure or a panel, "
                                  "not experiment = 'all'")
             self.select(list(self.rows))
-        elif experiment in figures:
-            self.select(self.panels_of(experiment))
-        elif experiment in self.rows:
-            self.select([experiment])
+        elif experiment.split() and all(e in figures or e in self.rows for e in experiment.split()):
+            # figures and panels, separated by spaces (make figures runs the stale figures together)
+            chosen = [p for e in experiment.split() for p in (self.panels_of(e) if e in figures else [e])]
+            if self.overrides and len({figure_of(p) for p in chosen}) > 1:
+                raise ValueError(f"overrides {sorted(self.overrides)} need a figure or a panel, "
+                                 f"not {experiment!r}")
+            self.select(list(dict.fromkeys(chosen)))
         else:
             raise ValueError(f"experiment {experiment!r} is neither a figure nor a panel of "
                              f"{SPHERE_TABLE}; figures: {', '.join(figures)}; panels: {', '.join(self.rows)}")
