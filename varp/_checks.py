@@ -105,6 +105,15 @@ def _bounded(name: str, arr: np.ndarray) -> None:
                          "where the arithmetic of a step would overflow")
 
 
+def step_count(duration: float, h: float, name: str) -> int:
+    """round(duration / h), the steps of size h covering `duration`; refused past MAX_MAGNITUDE
+    (a step too small for its run), `name` naming the ratio in the message."""
+    ratio = duration / h
+    if not ratio <= MAX_MAGNITUDE:
+        raise ValueError(f"{name} = {duration!r} / {h!r} = {ratio!r} steps is beyond {MAX_MAGNITUDE:g}")
+    return int(round(ratio))
+
+
 def non_finite_state(model: str, step: int, state: dict) -> ValueError:
     """The error a simulation raises when its state stops being finite (it does not draw NaNs)."""
     shown = ", ".join(f"{k}={v!r}" for k, v in state.items())

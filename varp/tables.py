@@ -42,30 +42,12 @@ def parse_cell(kind: str, text, where: str):
             items = [text]
         else:
             items = str(text if text is not None else "").split()
-        out = []
-        for item in items:
-            try:
-                value = float(item)
-            except (TypeError, ValueError):
-                raise ValueError(f"{where}: {item!r} is not a number (in {text!r})") from None
-            if not math.isfinite(value):
-                raise ValueError(f"{where}: {item!r} is not finite")
-            if abs(value) > MAX_MAGNITUDE:
-                raise ValueError(f"{where}: {item!r} is beyond {MAX_MAGNITUDE:g} in size")
-            out.append(value)
-        return tuple(out)
+        return tuple(_number(item, where, f" (in {text!r})") for item in items)
     if text is None or (isinstance(text, str) and text.strip() == ""):
         raise ValueError(f"{where}: missing value")
     if isinstance(text, bool):
         raise ValueError(f"{where}: {text!r} is not a number")
-    try:
-        value = float(text)
-    except (TypeError, ValueError):
-        raise ValueError(f"{where}: {text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise ValueError(f"{where}: {text!r} is not finite")
-    if abs(value) > MAX_MAGNITUDE:
-        raise ValueError(f"{where}: {text!r} is beyond {MAX_MAGNITUDE:g} in size")
+    value = _number(text, where)
     if kind == "float":
         return value
     if kind == "int":
@@ -73,6 +55,19 @@ def parse_cell(kind: str, text, where: str):
             raise ValueError(f"{where}: {text!r} is not a whole number")
         return int(value)
     raise ValueError(f"unknown column kind {kind!r}")
+
+
+def _number(text, where: str, context: str = "") -> float:
+    """A finite float no larger than MAX_MAGNITUDE, or a ValueError naming the cell."""
+    try:
+        value = float(text)
+    except (TypeError, ValueError):
+        raise ValueError(f"{where}: {text!r} is not a number{context}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{where}: {text!r} is not finite")
+    if abs(value) > MAX_MAGNITUDE:
+        raise ValueError(f"{where}: {text!r} is beyond {MAX_MAGNITUDE:g} in size")
+    return value
 
 
 def read_table(path, schema: dict, id_column: str = "experiment", descriptive: tuple = ()) -> dict:

@@ -37,7 +37,6 @@ import numpy as np
 import pandas as pd
 
 from .._checks import (
-    MAX_MAGNITUDE,
     check_memory,
     check_stable_step,
     finite_real,
@@ -45,6 +44,7 @@ from .._checks import (
     non_finite_state,
     nonnegative,
     positive,
+    step_count,
 )
 from ..potentials import Source, check_sources, planar_gradient, planar_terms  # noqa: F401 (Source: the doctests)
 
@@ -170,10 +170,7 @@ def check_start(sources, start) -> tuple[float, float]:
 
 def n_steps(t_final: float, h: float) -> int:
     """Number of steps of size h covering [0, t_final] (t_final/h rounded to a whole number)."""
-    ratio = t_final / h
-    if not ratio <= MAX_MAGNITUDE:
-        raise ValueError(f"t_final / h = {t_final!r} / {h!r} = {ratio!r} steps is beyond {MAX_MAGNITUDE:g}")
-    n = int(round(ratio))
+    n = step_count(t_final, h, "t_final / h")
     if n < 1:
         raise ValueError(f"t_final = {t_final!r} is shorter than one step h = {h!r}")
     return n

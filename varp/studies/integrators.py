@@ -35,7 +35,7 @@ from scipy.integrate import solve_ivp
 
 from .. import batch
 from .. import claims as C
-from .._checks import MAX_MAGNITUDE, flag, folder, names_in, positive, positive_int, positive_list
+from .._checks import flag, folder, names_in, positive, positive_int, positive_list, step_count
 from ..kelly import compiled as kelly_compiled
 from ..kelly import model as kelly_model
 from ..kelly.metrics import metrics as kelly_metrics
@@ -64,10 +64,7 @@ def kelly_at(experiment: str, h: float, method: str = "euler", overrides: dict |
 def sphere_steps(row: dict, h: float) -> int:
     """Steps at h covering the same time as the panel's own steps at its own h (steps x h)."""
     h = positive("h", h)
-    ratio = row["steps"] * row["h"] / h
-    if not ratio <= MAX_MAGNITUDE:
-        raise ValueError(f"h = {h!r} needs {ratio!r} steps for the panel's time, beyond {MAX_MAGNITUDE:g}")
-    n = int(round(ratio))
+    n = step_count(row["steps"] * row["h"], h, "the panel's time steps x h over h")
     if n < 1:
         raise ValueError(f"h = {h!r} is longer than the whole run ({row['steps']} x {row['h']})")
     return n
