@@ -65,10 +65,16 @@ def project_copy(tmp_path):
     return dst, env
 
 
+def _default_signals():
+    # A test run started in the background by a shell without job control inherits SIGINT ignored,
+    # and so would make: give it the default disposition, as a terminal's Ctrl-C meets it.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _make(dst, env, target, **kwargs):
     return subprocess.Popen(["make", "--no-print-directory", target], cwd=dst, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True, **kwargs)
+                            start_new_session=True, preexec_fn=_default_signals, **kwargs)
 
 
 FIG02 = "fig02,Fig 2,\"single target, no obstacles\",0.2,4.5,0.064,300,0.01,"
@@ -99,8 +105,8 @@ def test_interrupted_figure_run_leaves_the_figure_whole(project_copy, sig):
     time.sleep(2.0)
     assert proc.poll() is None, "the slowed run ended before it could be interrupted"
     os.killpg(proc.pid, sig)  # Ctrl-C, or kill -9, to make and everything it started
-    proc.communicate(timeout=120)
-    assert proc.returncode != 0
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode != 0, (out[-3000:], err[-3000:])
     assert fig.read_bytes() == original
     assert [p.name for p in fig.parent.iterdir() if p.name.startswith(".")] == []
     # The next run, on the original table, completes, and the same inputs give the same bytes.
