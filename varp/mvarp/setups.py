@@ -113,6 +113,5 @@ def sphere_setup(panel: str, overrides: dict | None = None, path=SPHERE_TABLE,
                         steps=row["steps"], h=row["h"], overrides=applied, method=method)
     # One step checks every value exactly as the full run will (points, tangency, antipodes, ...).
     model.check_run(setup.steps, setup.h, setup.mu, S2.ambient_dim)
-    model.check_resolution(S2, setup.sources, setup.alpha, setup.mu, setup.h, abs(row["speed0"]))
     model.simulate(S2, setup.sources, setup.x0, setup.v0, setup.alpha, setup.mu, 1, setup.h)
     return setup

@@ -24,7 +24,7 @@ from .._checks import folder, positive_int
 from ..batch import run_threads
 from ..io import save_figure
 from ..paths import DATA, FIGURES
-from .metrics import grid_metrics, scaling_metrics, summarise  # noqa: F401 (the notebook's metrics)
+from .metrics import grid_metrics, scaling_metrics, summarise
 from .model import SwarmRun, simulate
 from .setups import experiment_job, load_experiments, regime_limits
 
