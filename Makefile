@@ -34,8 +34,9 @@ $(STAMP): environment.txt
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r environment.txt 2>&1 \
 	  | { grep -v "^WARNING: Location" || true; }
-	@# Makes `import varp` work in the venv (kernels, papermill, pytest) without packaging it.
-	@echo "$(CURDIR)" > "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/varp-report.pth"
+	@# Makes `import varp` work in the venv (kernels, papermill, pytest) without packaging it; not
+	@# from a copy of the project that borrows another's venv through a symlink (tests/test_build.py).
+	@test -L $(VENV) || echo "$(CURDIR)" > "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/varp-report.pth"
 	@touch $@
 
 # ---------------------------------------------------------------- figures
@@ -43,7 +44,7 @@ $(STAMP): environment.txt
 # so editing one row reruns only that row's figure (see run_batch below).
 # Each notebook depends on the shared core (varp/*.py) and on every module of the parts it uses, so
 # these lists follow the package's folders and cannot drift from the imports.
-CORE_SRC := $(wildcard varp/*.py) data/metric_settings.csv
+CORE_SRC := $(wildcard varp/*.py) data/metric_settings.csv data/claim_kinds.csv
 KELLY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py) data/kelly_claims.csv
 KELLY_NB := notebooks/03_kelly_experiments.ipynb
 KELLY_IDS := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {print $$1}' data/kelly_experiments.csv)
@@ -71,9 +72,15 @@ NUMERICS_FIGS := figures/numerics_convergence.png figures/numerics_loop_radius.p
 MAPS_SRC := $(STUDY_SRC) data/maps.csv
 MAPS_NB := notebooks/06_maps.ipynb
 MAPS_FIGS := $(addprefix figures/maps_,basin_fig08.png basin_fig09.png sphere_alpha_Ca.png)
+# Notebook 07 (the support study) also writes its two tables into data/.
+SUPPORT_SRC := $(NUMERICS_SRC) data/unstated_priors.csv
+SUPPORT_NB := notebooks/07_unstated_parameters.ipynb
+SUPPORT_FIGS := figures/support_unstated.png figures/support_perturbed.png
+SUPPORT_DATA := data/claim_support.csv data/claim_robustness.csv
+SUPPORT_PARAMS := -p draws 200 -p robustness_draws 50 -p write_dir ../build/staging/support
 
 # Longest first, so that `make -j2` keeps both cores busy to the end.
-FIGURES := $(MAPS_FIGS) $(SWARM_FIGS) $(NUMERICS_FIGS) $(KELLY_FIGS) $(SPHERE_FIGS)
+FIGURES := $(SUPPORT_FIGS) $(MAPS_FIGS) $(SWARM_FIGS) $(NUMERICS_FIGS) $(KELLY_FIGS) $(SPHERE_FIGS)
 # One `make figures` at a time in a tree: a second one, started while the first runs, stops at once
 # with a clear message instead of racing it for the same staging folders.
 FIGURES_LOCK := build/.figures.lock
@@ -137,13 +144,14 @@ sphere_rows_of = $(filter build/params/sphere/$(1)%,$(SPHERE_PANELS:%=build/para
 $(SPHERE_BATCH_1:%=figures/%.png) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
 $(SPHERE_BATCH_1:%=figures/%.png) &: $(foreach f,$(SPHERE_BATCH_1),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
                                      $(SPHERE_SRC) | $(STAMP)
-	$(call run_batch,sphere_1,$(SPHERE_NB),$(SPHERE_BATCH_1),$(SPHERE_SRC),-p robustness_seeds 0)
+	$(call run_batch,sphere_1,$(SPHERE_NB),$(SPHERE_BATCH_1),$(SPHERE_SRC))
 $(SPHERE_BATCH_2:%=figures/%.png) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
 $(SPHERE_BATCH_2:%=figures/%.png) &: $(foreach f,$(SPHERE_BATCH_2),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
                                      $(SPHERE_SRC) | $(STAMP)
-	$(call run_batch,sphere_2,$(SPHERE_NB),$(SPHERE_BATCH_2),$(SPHERE_SRC),-p robustness_seeds 0)
+	$(call run_batch,sphere_2,$(SPHERE_NB),$(SPHERE_BATCH_2),$(SPHERE_SRC))
 
-# $(call run_group,NAME,NOTEBOOK,FIGURES[,EXTRA]): one papermill run that makes several figures.
+# $(call run_group,NAME,NOTEBOOK,FIGURES[,EXTRA[,DATA]]): one papermill run that makes several figures
+# (and the data/ tables DATA, which the notebook writes into the same staging folder).
 define run_group
 	@echo "==> $(1) figures ($(2))"
 	@rm -rf build/staging/$(1) && mkdir -p build/staging/$(1) build/runs
@@ -151,7 +159,10 @@ define run_group
 	  || { echo "make figures: the $(1) notebook failed; its figures are unchanged (see build/runs/$(1).ipynb)" >&2; exit 1; }
 	@for f in $(3); do test -f build/staging/$(1)/$$(basename $$f) \
 	  || { echo "make figures: the $(1) notebook did not make $$f" >&2; exit 1; }; done
+	@for f in $(5); do test -f build/staging/$(1)/$$(basename $$f) \
+	  || { echo "make figures: the $(1) notebook did not write $$f" >&2; exit 1; }; done
 	@mv -f $(3:figures/%=build/staging/$(1)/%) figures/
+	@$(if $(5),mv -f $(5:data/%=build/staging/$(1)/%) data/)
 	@rm -rf build/staging/$(1)
 endef
 
@@ -160,6 +171,11 @@ $(SWARM_FIGS) &: data/swarm_experiments.csv $(SWARM_NB) $(SWARM_SRC) | $(STAMP)
 
 $(NUMERICS_FIGS) &: $(NUMERICS_NB) $(NUMERICS_SRC) | $(STAMP)
 	$(call run_group,numerics,$(NUMERICS_NB),$(NUMERICS_FIGS))
+
+# 200 draws of the unstated values and 50 of the +-5 % study per model (the committed notebook reads
+# the tables this writes; tests/test_claims.py runs it with 2 draws).
+$(SUPPORT_FIGS) $(SUPPORT_DATA) &: $(SUPPORT_NB) $(SUPPORT_SRC) | $(STAMP)
+	$(call run_group,support,$(SUPPORT_NB),$(SUPPORT_FIGS),$(SUPPORT_PARAMS),$(SUPPORT_DATA))
 
 # The full-size maps (100 x 100), adaptive; the committed notebook runs CI-sized 24 x 24 grids and
 # compares them with brute force (benchmarks/maps.py does that at full size).

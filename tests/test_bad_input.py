@@ -3,7 +3,6 @@
 Each case is one test; `pytest tests/test_bad_input.py -q` counts them.
 """
 
-import math
 
 import pytest
 

@@ -18,8 +18,9 @@ from hypothesis import strategies as st
 
 from varp._checks import whole_number
 from varp.kelly.report import KellyReport
-from varp.mvarp.report import SphereReport, check_robustness
+from varp.mvarp.report import SphereReport
 from varp.studies import integrators, maps
+from varp.studies.support import check_parameters as check_support_parameters
 from varp.swarm.report import SwarmReport
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -80,12 +81,13 @@ def test_notebook_04_overrides(parameter, value):
 
 
 @FUZZ
-@given(seeds=ANY, spread=ANY)
-def test_notebook_04_robustness_parameters(seeds, spread):
+@given(parameter=st.sampled_from(["draws", "robustness_draws", "seed", "workers", "write_dir"]), value=ANY)
+def test_notebook_07_parameters(parameter, value):
+    kwargs = {"draws": 0, "robustness_draws": 0, "seed": 0, "workers": 1, "write_dir": None, parameter: value}
     try:
-        check_robustness(seeds, spread)
+        check_support_parameters(**kwargs)
     except ValueError as err:
-        assert "robustness_seeds" in str(err) or "robustness_spread" in str(err)
+        assert parameter in str(err)
 
 
 @FUZZ

@@ -1,6 +1,5 @@
 """Tests of varp.mvarp: the control field (eq 42), the Euler scheme on a manifold (eq 52), bad input."""
 
-import math
 
 import numpy as np
 import pytest

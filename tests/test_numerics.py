@@ -74,10 +74,10 @@ def test_same_physical_time():
 
 def test_claims_across_first_column_is_the_recorded_verdicts():
     table = N.claims_across("kelly", [("euler", 0.01), ("rk4", 0.01)], workers=1, progress=False)
-    recorded = [c["expected"] for c in C.read_claims(DATA / "kelly_claims.csv")]
-    assert table["euler h=0.01 holds"].tolist() == recorded
-    assert {"rk4 h=0.01", "rk4 h=0.01 holds", "flips"} <= set(table.columns)
-    assert table["flips"].tolist() == (table["euler h=0.01 holds"] != table["rk4 h=0.01 holds"]).tolist()
+    recorded = [c["expected"] for c in C.read_claims(DATA / "kelly_claims.csv", "kelly")]
+    assert table["euler h=0.01 verdict"].tolist() == recorded
+    assert {"rk4 h=0.01", "rk4 h=0.01 verdict", "flips"} <= set(table.columns)
+    assert table["flips"].tolist() == (table["euler h=0.01 verdict"] != table["rk4 h=0.01 verdict"]).tolist()
     summary = N.flip_summary(table)
     assert summary["claims"].sum() == len(table)
 
@@ -87,8 +87,8 @@ def test_sphere_claims_by_the_compiled_loop_are_those_of_mvarp():
     plain = N.metrics_across("sphere", [("euler", 0.01)], compiled=False, workers=1, progress=False)
     a = N.claims_across("sphere", [("euler", 0.01)], compiled)
     b = N.claims_across("sphere", [("euler", 0.01)], plain)
-    recorded = [c["expected"] for c in C.read_claims(DATA / "sphere_claims.csv")]
-    assert a["euler h=0.01 holds"].tolist() == b["euler h=0.01 holds"].tolist() == recorded
+    recorded = [c["expected"] for c in C.read_claims(DATA / "sphere_claims.csv", "sphere")]
+    assert a["euler h=0.01 verdict"].tolist() == b["euler h=0.01 verdict"].tolist() == recorded
     assert a["euler h=0.01"].tolist() == b["euler h=0.01"].tolist()
 
 

@@ -1,11 +1,10 @@
 """The data tables: every parameter has its provenance, and bad cells are named."""
 
-import pytest
 
 from varp.claims import evaluate, read_claims
 from varp.kelly.report import KELLY_CLAIMS
 from varp.kelly.setups import KELLY_SCHEMA, KELLY_TABLE, kelly_rows, kelly_setup
-from varp.tables import read_table, split_rows
+from varp.tables import split_rows
 
 
 def test_every_row_loads_and_builds_a_setup():
@@ -52,7 +51,7 @@ def test_split_rewrites_only_changed_rows(tmp_path):
 
 
 def test_every_claim_refers_to_known_experiments_and_metrics():
-    claims = read_claims(KELLY_CLAIMS)
+    claims = read_claims(KELLY_CLAIMS, "kelly")
     rows = kelly_rows()
     assert {c["experiment"] for c in claims} <= set(rows)
     assert {c["reference"] for c in claims if c["reference"]} <= set(rows)
@@ -60,12 +59,13 @@ def test_every_claim_refers_to_known_experiments_and_metrics():
 
 
 def test_evaluate_compares_with_a_reference_and_fails_on_nan():
-    claims = [dict(experiment="a", claim="quicker", metric="t", op="<", threshold=1.0,
-                   reference="b", expected=True, why=""),
-              dict(experiment="a", claim="arrives", metric="u", op="<=", threshold=1.0,
-                   reference="", expected=False, why="")]
+    common = dict(experiment="a", negated=False, margin=0.0, expected="holds", why="")
+    claims = [dict(common, claim="quicker", kind="quicker_than", cls="comparative", metric="t", op="<",
+                   threshold=1.0, reference="b"),
+              dict(common, claim="arrives", kind="reaches", cls="absolute", metric="u", op="<=",
+                   threshold=1.0, reference="")]
     table = evaluate(claims, {"a": {"t": 5.0, "u": float("nan")}, "b": {"t": 6.0, "u": 0.0}})
-    assert table["holds"].tolist() == [True, False]
+    assert table["verdict"].tolist() == ["holds", "fails"]
 
 
 # ---- the sphere table (Figures 15-20) --------------------------------------------------------
@@ -75,7 +75,7 @@ from varp.mvarp.setups import SPHERE_SCHEMA, figure_of, sphere_rows, sphere_setu
 
 def test_every_sphere_panel_builds_a_setup_on_the_sphere():
     rows = sphere_rows()
-    assert {figure_of(p) for p in rows} == {"fig15", "fig16", "fig17", "fig18", "fig19", "fig20"}
+    assert {figure_of(p) for p in rows} == {"fig15", "fig16", "fig17", "fig17_core", "fig18", "fig19", "fig20"}
     assert [p for p in rows if figure_of(p) == "fig20"] == ["fig20a", "fig20b", "fig20c", "fig20d"]
     for panel in rows:
         s = sphere_setup(panel)
@@ -101,7 +101,7 @@ def test_sphere_provenance_names_every_parameter_once():
 
 
 def test_every_sphere_claim_refers_to_known_panels():
-    claims = read_claims(SPHERE_CLAIMS)
+    claims = read_claims(SPHERE_CLAIMS, "sphere")
     rows = sphere_rows()
     assert {c["experiment"] for c in claims} == set(rows)
     assert {c["reference"] for c in claims if c["reference"]} <= set(rows)

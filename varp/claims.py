@@ -1,11 +1,18 @@
 """The paper's claims as computed verdicts.
 
-A claims table in `data/` (one row per claim) names, for each figure, the paper's words, the metric
-that tests them, a comparison and a threshold (a number, or a multiple of the same metric in another
-experiment), why that threshold, and the verdict our reproduction reached (`expected`: holds/fails).
-`evaluate` computes each metric's value and whether the claim holds; `check` asserts that every
-verdict is the recorded one, so a change of code or data that flips a verdict cannot pass unseen.
-A claim that does not reproduce stays in the table with `holds = False`: it is reported, not dropped.
+A claim's reading is fixed before its run. `data/claim_kinds.csv` holds one definition per kind of
+statement the paper makes ("reaches", "avoids", "wider path than", ...): a metric, an operator, a
+threshold, a margin and why, one per model where units differ. A claims table in `data/` (one row per
+claim) names, for each figure, the paper's words, their kind (or "not <kind>"), the reference
+experiment of a comparative kind, and the verdict our reproduction reached (`expected`). Every row
+uses its kind's definition unchanged; no row carries a threshold of its own.
+
+Verdicts are holds / fails / inconclusive: a value (or, for a comparison, a ratio) within the kind's
+margin of its threshold is inconclusive. By-construction kinds (a value the parameters fix whatever
+the simulation does) are reported but not counted as reproduced. `evaluate` computes each verdict and
+the threshold at which it would flip; `check` asserts that every verdict is the recorded one, so a
+change of code or data that flips a verdict cannot pass unseen. A claim that does not reproduce stays
+in the table: it is reported, not dropped.
 
 `ClaimsReport` is what notebooks 03 and 04 share: the experiments of a data table, each run once,
 turned into metrics and judged against its claims table. A part's `report.py` says how to build a
@@ -21,7 +28,7 @@ from pathlib import Path
 import pandas as pd
 
 from ._checks import folder
-from .paths import FIGURES, SETTINGS
+from .paths import DATA, FIGURES, SETTINGS
 from .tables import read_settings
 
 OPS = {
@@ -32,42 +39,104 @@ OPS = {
     "==": lambda v, t: v == t,
     "in": lambda v, t: t[0] <= v <= t[1],
 }
-CLAIM_COLUMNS = ("experiment", "claim", "metric", "op", "threshold", "reference", "expected", "why")
+CLASSES = ("absolute", "comparative", "construction")
+VERDICTS = ("holds", "fails", "inconclusive")
+KIND_COLUMNS = ("kind", "model", "class", "metric", "op", "threshold", "margin", "why")
+CLAIM_COLUMNS = ("experiment", "claim", "kind", "reference", "expected", "why")
+KINDS = DATA / "claim_kinds.csv"
 
 
-def read_claims(path) -> list[dict]:
-    """Read a claims table, checking each row; errors name the file, row and column."""
-    path = Path(path)
-    out = []
+def _rows(path: Path, columns) -> list[tuple[str, dict]]:
+    """(where, row) for every row of a CSV file with `#` comment lines, checking its columns."""
     with path.open(newline="") as fh:
         reader = csv.DictReader(row for row in fh if not row.lstrip().startswith("#"))
-        missing = [c for c in CLAIM_COLUMNS if c not in (reader.fieldnames or [])]
+        missing = [c for c in columns if c not in (reader.fieldnames or [])]
         if missing:
             raise ValueError(f"{path}: missing columns {missing}")
-        for line_no, raw in enumerate(reader, start=2):
-            where = f"{path}, row {line_no}"
-            for col in CLAIM_COLUMNS:
-                if col != "reference" and not (raw.get(col) or "").strip():
-                    raise ValueError(f"{where}, column {col!r}: missing value")
-            op = raw["op"].strip()
-            if op not in OPS:
-                raise ValueError(f"{where}, column 'op': {op!r} is not one of {list(OPS)}")
-            try:
-                numbers = [float(x) for x in raw["threshold"].split()]
-            except ValueError:
-                raise ValueError(f"{where}, column 'threshold': {raw['threshold']!r} "
-                                 "is not a number") from None
-            if len(numbers) != (2 if op == "in" else 1):
-                raise ValueError(f"{where}, column 'threshold': {op!r} takes "
-                                 f"{2 if op == 'in' else 1} number(s), got {raw['threshold']!r}")
-            expected = raw["expected"].strip()
-            if expected not in ("holds", "fails"):
-                raise ValueError(f"{where}, column 'expected': {expected!r} is not holds/fails")
-            out.append(dict(experiment=raw["experiment"].strip(), claim=raw["claim"].strip(),
-                            metric=raw["metric"].strip(), op=op,
-                            threshold=tuple(numbers) if op == "in" else numbers[0],
-                            reference=(raw.get("reference") or "").strip(),
-                            expected=expected == "holds", why=raw["why"].strip()))
+        return [(f"{path}, row {n}", {k: (v or "").strip() for k, v in raw.items()})
+                for n, raw in enumerate(reader, start=2)]
+
+
+def read_kinds(path=KINDS) -> dict:
+    """The claim kinds, {(kind, model): definition}: one metric, operator, threshold and margin each.
+
+    >>> kinds = read_kinds()
+    >>> kinds[("reaches", "sphere")]["threshold"], kinds[("reaches", "kelly")]["threshold"]
+    (0.1, 0.5)
+    """
+    path = Path(path)
+    out = {}
+    for where, raw in _rows(path, KIND_COLUMNS):
+        for col in KIND_COLUMNS:
+            if not raw[col]:
+                raise ValueError(f"{where}, column {col!r}: missing value")
+        op = raw["op"]
+        if op not in OPS:
+            raise ValueError(f"{where}, column 'op': {op!r} is not one of {list(OPS)}")
+        if raw["class"] not in CLASSES:
+            raise ValueError(f"{where}, column 'class': {raw['class']!r} is not one of {list(CLASSES)}")
+        try:
+            numbers = [float(x) for x in raw["threshold"].split()]
+            margin = float(raw["margin"])
+        except ValueError:
+            raise ValueError(f"{where}: threshold {raw['threshold']!r} and margin {raw['margin']!r} "
+                             "must be numbers") from None
+        if len(numbers) != (2 if op == "in" else 1):
+            raise ValueError(f"{where}, column 'threshold': {op!r} takes "
+                             f"{2 if op == 'in' else 1} number(s), got {raw['threshold']!r}")
+        if not 0.0 <= margin < 1.0 or (op in ("==", "in") and margin):
+            raise ValueError(f"{where}, column 'margin': must be in [0, 1), and 0 for '==' and 'in', "
+                             f"got {margin!r}")
+        key = (raw["kind"], raw["model"])
+        if key in out:
+            raise ValueError(f"{where}: kind {raw['kind']!r} defined twice for model {raw['model']!r}")
+        out[key] = dict(kind=raw["kind"], model=raw["model"], cls=raw["class"], metric=raw["metric"],
+                        op=op, threshold=tuple(numbers) if op == "in" else numbers[0],
+                        margin=margin, why=raw["why"])
+    return out
+
+
+def kind_of(kinds: dict, name: str, model: str) -> dict:
+    """The definition of kind `name` for `model` (its own, else the one for every model)."""
+    for key in ((name, model), (name, "all")):
+        if key in kinds:
+            return kinds[key]
+    known = sorted({k for k, m in kinds if m in (model, "all")})
+    raise ValueError(f"kind {name!r} is not defined for model {model!r} in {KINDS.name}; known: "
+                     f"{', '.join(known)}")
+
+
+def read_claims(path, model: str, kinds: dict | None = None) -> list[dict]:
+    """Read a claims table, each row taking its kind's definition; errors name the file, row, column.
+
+    A row's `kind` is a kind of `data/claim_kinds.csv`, or "not <kind>" for the paper's negation of
+    the same statement (the same metric and threshold; the verdict is swapped).
+    """
+    path = Path(path)
+    kinds = read_kinds() if kinds is None else kinds
+    out = []
+    for where, raw in _rows(path, CLAIM_COLUMNS):
+        for col in CLAIM_COLUMNS:
+            if col != "reference" and not raw[col]:
+                raise ValueError(f"{where}, column {col!r}: missing value")
+        words = raw["kind"].split()
+        negated = len(words) == 2 and words[0] == "not"
+        if len(words) != (2 if negated else 1):
+            raise ValueError(f"{where}, column 'kind': {raw['kind']!r} is not '<kind>' or 'not <kind>'")
+        try:
+            kind = kind_of(kinds, words[-1], model)
+        except ValueError as err:
+            raise ValueError(f"{where}, column 'kind': {err}") from None
+        if (kind["cls"] == "absolute") == bool(raw["reference"]):
+            raise ValueError(f"{where}, column 'reference': kind {kind['kind']!r} is {kind['cls']}, so it "
+                             f"{'takes no' if kind['cls'] == 'absolute' else 'needs a'} reference "
+                             f"(got {raw['reference']!r})")
+        if raw["expected"] not in VERDICTS:
+            raise ValueError(f"{where}, column 'expected': {raw['expected']!r} is not one of {list(VERDICTS)}")
+        out.append(dict(experiment=raw["experiment"], claim=raw["claim"], kind=raw["kind"],
+                        negated=negated, cls=kind["cls"], metric=kind["metric"], op=kind["op"],
+                        threshold=kind["threshold"], margin=kind["margin"],
+                        reference=raw["reference"], expected=raw["expected"], why=raw["why"]))
     return out
 
 
@@ -105,20 +174,44 @@ def shown(x):
     return sig(x, 3)
 
 
-def _describe(op, threshold, reference, ref_value):
-    if op == "in":
-        return f"in [{sig(threshold[0])}, {sig(threshold[1])}]"
-    if reference:
-        factor = "" if threshold == 1.0 else f"{sig(threshold)} x "
-        return f"{op} {factor}{reference} ({shown(ref_value * threshold)})"
-    return f"{op} {sig(threshold)}"
+def verdict(value: float, op: str, threshold, margin: float = 0.0, negated: bool = False) -> str:
+    """holds / fails / inconclusive for `value op threshold`, "not" of it when `negated`.
+
+    A value within `margin` x |threshold| of the threshold is inconclusive: the statement is read at a
+    precision the paper does not give. An undefined value (NaN: e.g. the orbit of a robot that never
+    arrives) supports neither the statement nor its negation: it fails.
+
+    >>> verdict(0.3, "<=", 0.5, 0.1), verdict(0.53, "<=", 0.5, 0.1), verdict(0.7, "<=", 0.5, 0.1)
+    ('holds', 'inconclusive', 'fails')
+    >>> verdict(0.7, "<=", 0.5, 0.1, negated=True), verdict(float("nan"), "<=", 0.5, negated=True)
+    ('holds', 'fails')
+    >>> verdict(1.0, ">=", 1.0), verdict(1.0, ">", 1.0)     # margin 0: no grey zone
+    ('holds', 'fails')
+    """
+    if not math.isfinite(value):
+        return "fails"
+    if margin > 0 and op not in ("==", "in") and abs(value - threshold) <= margin * abs(threshold):
+        return "inconclusive"
+    ok = bool(OPS[op](value, threshold))
+    return "holds" if ok != negated else "fails"
+
+
+def _rule(c: dict, ref_value) -> str:
+    op, t = c["op"], c["threshold"]
+    text = f"in [{sig(t[0])}, {sig(t[1])}]" if op == "in" else f"{op} {sig(t)}"
+    if c["reference"]:
+        text = f"ratio to {c['reference']} ({shown(ref_value)}) {text}"
+    if c["margin"]:
+        text += f" ±{c['margin']:.0%}"
+    return ("not " if c["negated"] else "") + text
 
 
 def evaluate(claims: list[dict], metrics: dict) -> pd.DataFrame:
-    """Evaluate claims against computed metrics: {experiment: {metric name: value}}.
+    """Judge claims on computed metrics: {experiment: {metric name: value}}.
 
-    A metric that is undefined for the run (NaN: e.g. an arrival time for a robot that never
-    arrives) makes its claim fail.
+    An absolute kind compares the metric with its threshold; a comparative (or by-construction) kind
+    compares the ratio of the metric to the reference experiment's with its threshold (a factor).
+    `flips_at` is the threshold at which the verdict would change: the value, or the ratio.
     """
     rows = []
     for c in claims:
@@ -127,37 +220,72 @@ def evaluate(claims: list[dict], metrics: dict) -> pd.DataFrame:
             raise ValueError(f"claim {c['claim']!r}: unknown metric {c['metric']!r}; "
                              f"known: {', '.join(sorted(m))}")
         value = float(m[c["metric"]])
-        ref_value = None
-        threshold = c["threshold"]
+        ref_value, judged = None, value
         if c["reference"]:
             ref_value = float(metrics[c["reference"]][c["metric"]])
-            threshold = threshold * ref_value
-        holds = (math.isfinite(value) and (ref_value is None or math.isfinite(ref_value))
-                 and bool(OPS[c["op"]](value, threshold)))
-        rows.append(dict(experiment=c["experiment"], claim=c["claim"], metric=c["metric"],
-                         value=shown(value),
-                         threshold=_describe(c["op"], c["threshold"], c["reference"], ref_value),
-                         holds=holds, expected=c["expected"]))
-    return pd.DataFrame(rows, columns=["experiment", "claim", "metric", "value", "threshold",
-                                       "holds", "expected"])
+            judged = value / ref_value if math.isfinite(ref_value) and ref_value != 0 else math.nan
+        rows.append(dict(experiment=c["experiment"], claim=c["claim"], kind=c["kind"], cls=c["cls"],
+                         metric=c["metric"], value=shown(value), rule=_rule(c, ref_value),
+                         flips_at="-" if c["op"] in ("==", "in") else shown(judged),
+                         verdict=verdict(judged, c["op"], c["threshold"], c["margin"], c["negated"]),
+                         expected=c["expected"]))
+    return pd.DataFrame(rows, columns=["experiment", "claim", "kind", "cls", "metric", "value", "rule",
+                                       "flips_at", "verdict", "expected"])
 
 
 def report(table: pd.DataFrame) -> str:
-    """The table as plain text, with a verdict column a reader can scan."""
-    shown = table.copy()
-    shown["verdict"] = ["reproduced" if h else "NOT reproduced" for h in shown["holds"]]
-    shown = shown.drop(columns=["expected"])
-    with pd.option_context("display.max_colwidth", 60, "display.width", 200):
-        return shown.to_string(index=False)
+    """The table as plain text, a verdict column a reader can scan (by-construction rows marked)."""
+    out = table.copy()
+    out["verdict"] = [v + (" (by construction)" if c == "construction" else "")
+                      for v, c in zip(out["verdict"], out["cls"])]
+    out = out.drop(columns=["expected", "cls", "metric"]).rename(columns={"flips_at": "flips at"})
+    with pd.option_context("display.max_colwidth", 60, "display.width", 250):
+        return out.to_string(index=False)
+
+
+def counts(table: pd.DataFrame) -> dict:
+    """How many claims hold, fail or are inconclusive; by-construction rows counted apart."""
+    sim = table[table["cls"] != "construction"]
+    out = {v: int((sim["verdict"] == v).sum()) for v in VERDICTS}
+    out["by construction"] = int((table["cls"] == "construction").sum())
+    return out
+
+
+def wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float]:
+    """Wilson score interval (95 % for the default z) of a share k/n: it stays inside [0, 1] and is
+    not empty at k = 0 or k = n, unlike the normal approximation.
+
+    >>> [round(v, 4) for v in wilson(0, 10)], [round(v, 4) for v in wilson(50, 100)]
+    ([0.0, 0.2775], [0.4038, 0.5962])
+    """
+    if n <= 0 or not 0 <= k <= n:
+        raise ValueError(f"wilson needs 0 <= k <= n and n > 0, got k = {k!r}, n = {n!r}")
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    # at k = 0 (k = n) the bound is exactly 0 (1): centre - half would leave a rounding error
+    return (0.0 if k == 0 else max(0.0, centre - half)), (1.0 if k == n else min(1.0, centre + half))
+
+
+def support_table(held: dict) -> pd.DataFrame:
+    """{(experiment, claim): [holds in draw 1, draw 2, ...]} as one row per claim: the draws, the share
+    in which the claim holds and its Wilson 95 % interval (all rounded to 3 decimals)."""
+    rows = []
+    for (exp, claim), flags in held.items():
+        n, k = len(flags), int(sum(flags))
+        low, high = wilson(k, n)
+        rows.append(dict(experiment=exp, claim=claim, draws=n, holds_fraction=round(k / n, 3),
+                         ci_low=round(low, 3), ci_high=round(high, 3)))
+    return pd.DataFrame(rows, columns=["experiment", "claim", "draws", "holds_fraction", "ci_low",
+                                       "ci_high"])
 
 
 def check(table: pd.DataFrame) -> None:
     """Assert that every computed verdict is the one recorded in the claims table."""
-    flipped = table[table["holds"] != table["expected"]]
+    flipped = table[table["verdict"] != table["expected"]]
     if len(flipped):
-        lines = [f"  {r.experiment}: {r.claim!r} ({r.metric} = {r.value}, {r.threshold}): "
-                 f"now {'holds' if r.holds else 'fails'}, recorded "
-                 f"{'holds' if r.expected else 'fails'}" for r in flipped.itertuples()]
+        lines = [f"  {r.experiment}: {r.claim!r} ({r.metric} = {r.value}, {r.rule}): "
+                 f"now {r.verdict}, recorded {r.expected}" for r in flipped.itertuples()]
         raise AssertionError("verdicts differ from data/ claims table:\n" + "\n".join(lines))
 
 
@@ -188,7 +316,7 @@ class ClaimsReport:
                  figures_dir, method: str):
         self.rows = rows
         self.claims_path = claims_path
-        self.claims = read_claims(claims_path)
+        self.claims = read_claims(claims_path, model)
         self.settings = read_settings(SETTINGS, model)
         self.method = method
         self.overrides = {k: v for k, v in (overrides or {}).items() if v is not None}

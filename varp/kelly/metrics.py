@@ -88,6 +88,42 @@ def total_turning(theta_unwrapped) -> float:
     return float(np.sum(np.abs(np.diff(theta_unwrapped))))
 
 
+def reversal_share(a) -> float:
+    """Share of the steps at which a signal turns from rising to falling or back (0 for a monotone one).
+
+    Increments of exactly 0 are skipped, so a signal held flat between a rise and a fall counts one
+    reversal. A smooth oscillation of period P steps gives about 2/P; step-scale chatter gives ~1.
+
+    >>> reversal_share([0, 1, 0, 1, 0]), reversal_share([0, 1, 2, 3])
+    (1.0, 0.0)
+    """
+    d = np.diff(np.asarray(a, dtype=float))
+    if d.size < 2:
+        return 0.0
+    s = np.sign(d[d != 0.0])
+    return float(np.count_nonzero(s[1:] != s[:-1]) / (d.size - 1))
+
+
+def segment_crossings(x, y, a, b) -> int:
+    """How many steps of the path (x, y) cross the segment from a to b (a wall or a barrier's line).
+
+    >>> segment_crossings([0.0, 0.0, 0.0], [-1.0, 1.0, -1.0], (-1.0, 0.0), (1.0, 0.0))
+    2
+    >>> segment_crossings([5.0, 5.0], [-1.0, 1.0], (-1.0, 0.0), (1.0, 0.0))
+    0
+    """
+    side = lateral_deviation(x, y, a, b)
+    idx = np.flatnonzero(side[:-1] * side[1:] < 0.0)
+    if idx.size == 0:
+        return 0
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    f = side[idx] / (side[idx] - side[idx + 1])
+    px, py = x[idx] + f * (x[idx + 1] - x[idx]), y[idx] + f * (y[idx + 1] - y[idx])
+    ab = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
+    along = ((px - a[0]) * ab[0] + (py - a[1]) * ab[1]) / float(ab @ ab)
+    return int(np.count_nonzero((along >= 0.0) & (along <= 1.0)))
+
+
 def coefficient_of_variation(a) -> float:
     """std / mean of a positive quantity (an orbit radius): 0 for a perfect circle."""
     a = np.asarray(a, dtype=float)
@@ -98,15 +134,26 @@ def coefficient_of_variation(a) -> float:
 NAN = float("nan")
 
 
-def _obstacle_repulsion_grid(setup, extent, n=241):
-    """Sum of the obstacles' repulsive potentials C_r e^{-d/l_r} on a grid (the barrier's 'bulge')."""
+def _potential_grids(setup, extent, n=241):
+    """The obstacles' repulsion C_r e^{-d/l_r} and the whole V (eq 4) on a grid, and a cell's area."""
     xs = np.linspace(extent[0], extent[1], n)
     ys = np.linspace(extent[2], extent[3], n)
     X, Y = np.meshgrid(xs, ys)
     pts = np.stack([X, Y], axis=-1)
     bulge = potential(setup.obstacles, pts) if setup.obstacles else np.zeros(X.shape)
     cell = (xs[1] - xs[0]) * (ys[1] - ys[0])
-    return bulge, cell
+    return bulge, bulge + potential([setup.target], pts), cell
+
+
+def bulge_height_shown(bulge, V) -> float:
+    """The bulge as the 3D graph of V shows it: the obstacles' share of V at the surface's highest point
+    over the graph's vertical range, max V - min V (a deep target pit makes the same bulge look lower).
+
+    >>> bulge_height_shown(np.array([0.0, 2.0]), np.array([-6.0, 2.0]))
+    0.25
+    """
+    span = float(V.max() - V.min())
+    return float(bulge.flat[int(np.argmax(V))] / span) if span > 0 else NAN
 
 
 def plot_extent(setup, run=None, margin: float = 2.0) -> tuple:
@@ -141,6 +188,7 @@ def metrics(run, setup, settings: dict) -> dict:
     before = slice(0, ia if arrived and ia > 0 else len(t))
     out["heading_range_before_arrival_deg"] = math.degrees(value_range(theta[before]))
     out["fan_mismatch_before_arrival"] = float(np.max(np.abs(steer[before])))
+    out["fan_mismatch_over_alpha"] = out["fan_mismatch_before_arrival"] / setup.alpha
     out["peak_thrust_before_arrival"] = float(np.max(np.maximum(np.abs(FR[before]),
                                                                 np.abs(FL[before]))))
     # Steering effort on the way: the integral of |F_R - F_L| dt up to arrival (N s).
@@ -167,6 +215,8 @@ def metrics(run, setup, settings: dict) -> dict:
 
     final = slice(len(t) - max(2, int(round(settings["final_window"] / h))), len(t))
     out["thrust_spread_final"] = max(value_range(FR[final]), value_range(FL[final]))
+    out["thrust_spread_final_over_alpha"] = out["thrust_spread_final"] / setup.alpha
+    out["thrust_reversal_share"] = 0.5 * (reversal_share(FR) + reversal_share(FL))
     out["mean_thrust"] = float(np.mean(0.5 * (FR + FL)))
     out["peak_thrust"] = float(np.max(np.maximum(np.abs(FR), np.abs(FL))))
     out["min_thrust"] = float(min(FR.min(), FL.min()))
@@ -177,13 +227,22 @@ def metrics(run, setup, settings: dict) -> dict:
     out["path_length"] = length
     out["turning_per_metre"] = total_turning(theta) / length if length > 0 else NAN
     out["max_lateral_deviation"] = float(np.max(np.abs(lateral_deviation(x, y, setup.start, q))))
+    out["max_path_offset"] = out["max_lateral_deviation"]
+    # Turning per metre over the window every run of the table has (the first common_window s).
+    common = slice(0, min(len(t), int(round(settings["common_window"] / h)) + 1))
+    length_common = path_length(x[common], y[common])
+    out["turning_per_length_common"] = (total_turning(theta[common]) / length_common
+                                        if length_common > 0 else NAN)
 
     # The bend: the first time the fans disagree by more than a set fraction of alpha.
     ib = first_index(np.abs(steer) > settings["bend_fraction"] * setup.alpha)
     out["bend_onset_time"] = float(t[ib]) if ib is not None else NAN
     out["bend_direction"] = float(np.sign(steer[ib])) if ib is not None else NAN
-    upto = slice(0, ib if ib else len(t))
-    out["heading_range_before_bend_deg"] = math.degrees(value_range(theta[upto]))
+    # The approach: up to the first of the bend's onset and the arrival. An event at the first row
+    # ends nothing (as for `before` above): fans that disagree from the start turn the robot at once,
+    # and that turn belongs to its approach, which then runs on to the arrival.
+    ends = [i for i in (ib, ia) if i is not None and i > 0]
+    out["heading_range_on_approach_deg"] = math.degrees(value_range(theta[:min(ends) if ends else len(t)]))
 
     # The first turn of the heading: its sign (+1 counter-clockwise) and the wraps of theta.
     it = first_index(np.abs(theta - theta[0]) > math.radians(settings["turn_detect_deg"]))
@@ -191,20 +250,26 @@ def metrics(run, setup, settings: dict) -> dict:
     out["wrap_drops_before_arrival"] = float(wrap_drops(theta_w[before]))
     out["wrap_rises_before_arrival"] = float(wrap_rises(theta_w[before]))
 
+    bulge, V, cell = _potential_grids(setup, plot_extent(setup, margin=4.0))
+    out["bulge_height"] = float(bulge.max())
+    out["bulge_height_shown"] = bulge_height_shown(bulge, V) if setup.obstacles else NAN
+    out["bulge_area"] = float(np.count_nonzero(bulge > settings["bulge_level"]) * cell)
     if setup.obstacles:
         clear = [float(distance_to(x, y, o.position).min()) for o in setup.obstacles]
         out["min_obstacle_clearance"] = min(clear)
+        out["closest_obstacle"] = min(clear)
+        out["closest_obstacle_over_lr"] = min(c / o.lr for c, o in zip(clear, setup.obstacles))
         first, last = setup.obstacles[0].position, setup.obstacles[-1].position
         if first != last:  # a row of obstacles: which side of its line does the run end on?
             side = lateral_deviation(np.array([setup.start[0], x[-1]]),
                                        np.array([setup.start[1], y[-1]]), first, last)
             out["ends_on_start_side"] = float(np.sign(side[0]) == np.sign(side[1]))
+            out["barrier_crossings"] = float(segment_crossings(x, y, first, last))
         else:
             out["ends_on_start_side"] = NAN
-        bulge, cell = _obstacle_repulsion_grid(setup, plot_extent(setup, margin=4.0))
-        out["bulge_height"] = float(bulge.max())
-        out["bulge_area"] = float(np.count_nonzero(bulge > settings["bulge_level"]) * cell)
+            out["barrier_crossings"] = NAN
     else:
-        for k in ("min_obstacle_clearance", "ends_on_start_side", "bulge_height", "bulge_area"):
+        for k in ("min_obstacle_clearance", "closest_obstacle", "closest_obstacle_over_lr",
+                  "ends_on_start_side", "barrier_crossings"):
             out[k] = NAN
     return out

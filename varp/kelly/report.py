@@ -1,5 +1,6 @@
 """What notebook 03 calls: run an experiment of Figures 2-14, draw it, save it, judge its claims;
-and the barrier study (`barrier_robustness`): do the verdicts of Figs 6-9 survive moving the barrier?
+and the placement study (`placement_robustness`): do the verdicts of Figs 3 and 6-10 survive moving
+their obstacles a little?
 
 >>> report = KellyReport(experiment="fig02", figures_dir=None)
 >>> report.is_selected("fig02"), report.is_selected("fig03")
@@ -11,13 +12,15 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import pandas as pd
 
-from ..claims import ClaimsReport
+from ..claims import ClaimsReport, claims_for, evaluate, references, support_table
 from ..io import save_figure
 from ..paths import DATA
 from ..tables import pick
 from .figures import kelly_figure
-from .metrics import arrival_index, distance_to, metrics, plot_extent
+from .compiled import trajectory
+from .metrics import metrics, plot_extent
 from .setups import KELLY_TABLE, kelly_rows, kelly_setup
 
 KELLY_CLAIMS = DATA / "kelly_claims.csv"
@@ -87,23 +90,27 @@ class KellyReport(ClaimsReport):
         return fig
 
 
-def barrier_robustness(setup, perturbations, settings: dict) -> list[dict]:
-    """Does the robot reach the target when the obstacles are moved a little?
+def placement_robustness(report: KellyReport, experiments, perturbations) -> pd.DataFrame:
+    """Do an experiment's verdicts survive moving its obstacles a little?
 
     Each perturbation (scale, dx, dy) scales the obstacles' offsets from their centroid by `scale`
-    (the spacing of a barrier) and then moves them all by (dx, dy) metres. Returns one row per
-    perturbation: how much a verdict such as 'trapped' or 'overcomes the barrier' depends on exactly
-    where the barrier stands.
+    (a barrier's spacing; nothing for a single obstacle) and then moves them all by (dx, dy) metres;
+    every claim of the experiment is judged on the moved run (a reference experiment keeps the
+    table's run). Returns one row per claim: the perturbed runs, the share in which the claim holds
+    and its Wilson 95 % interval.
     """
-    P = np.array([o.position for o in setup.obstacles])
-    centre = P.mean(axis=0)
-    rows = []
-    for scale, dx, dy in perturbations:
-        Q = centre + (P - centre) * scale + np.array([dx, dy])
-        moved = replace(setup, obstacles=tuple(replace(o, position=(float(q[0]), float(q[1])))
-                                               for o, q in zip(setup.obstacles, Q)))
-        run = moved.simulate()
-        d = distance_to(run["x"].to_numpy(), run["y"].to_numpy(), moved.target.position)
-        rows.append({"spacing x": scale, "dx (m)": dx, "dy (m)": dy,
-                     "reaches target": arrival_index(d, settings["arrival_radius"]) is not None})
-    return rows
+    held = {}
+    for exp in experiments:
+        setup = report.setup(exp)
+        mine = claims_for(report.claims, exp)
+        P = np.array([o.position for o in setup.obstacles])
+        centre = P.mean(axis=0)
+        for scale, dx, dy in perturbations:
+            Q = centre + (P - centre) * scale + np.array([dx, dy])
+            moved = replace(setup, obstacles=tuple(replace(o, position=(float(q[0]), float(q[1])))
+                                                   for o, q in zip(setup.obstacles, Q)))
+            found = {e: report.metrics(e) for e in references(mine)}
+            found[exp] = metrics(trajectory(moved), moved, report.settings)
+            for r in evaluate(mine, found).itertuples():
+                held.setdefault((exp, r.claim), []).append(r.verdict == "holds")
+    return support_table(held)

@@ -81,13 +81,13 @@ def kelly_rows(path=KELLY_TABLE) -> dict:
 
 
 def kelly_setup(experiment: str, overrides: dict | None = None, path=KELLY_TABLE,
-                method: str = "euler") -> KellySetup:
+                method: str = "euler", rows: dict | None = None) -> KellySetup:
     """Build the set-up of one row of `data/kelly_experiments.csv`, with optional overrides.
 
     Every value is checked before anything runs: a bad override or cell raises a ValueError that
-    names it.
+    names it. `rows` (the table as `kelly_rows` read it) spares re-reading the file in a batch of runs.
     """
-    row = pick(kelly_rows(path), experiment, path)
+    row = pick(kelly_rows(path) if rows is None else rows, experiment, path)
     row, applied = with_overrides(row, KELLY_SCHEMA, overrides or {}, experiment)
     where = f"{path} (experiment {experiment})"
     target = Source((row["target_x"], row["target_y"]), Ca=row["Ca_T"], la=row["la_T"],
@@ -115,3 +115,64 @@ def kelly_setup(experiment: str, overrides: dict | None = None, path=KELLY_TABLE
             raise ValueError(f"{name} must be > 0, got {getattr(setup, name)!r} ({where})")
     model.check_run(setup.t_final, setup.h, setup.robot, method)
     return setup
+
+
+def _fmt(values) -> str:
+    return " ".join(repr(float(v)) for v in values)
+
+
+def scene_overrides(row: dict, values: dict, experiment: str = "") -> dict:
+    """Overrides that re-draw a row's unstated geometry (data/unstated_priors.csv) in its route's frame.
+
+    `values` holds the drawn values that apply to this row (the others are absent): route_scale and
+    target_bearing_deg move the target; heading_offset_deg or wall_heading_offset_deg set theta(0)
+    relative to its bearing where theta(0) is unstated; initial_speed starts the robot moving along
+    theta(0); obstacle_along / obstacle_lateral place a single obstacle, barrier_along /
+    barrier_lateral / barrier_spacing a barrier, wall_lateral a wall. Lengths in metres; along-route
+    shares of the route.
+
+    >>> over = scene_overrides(kelly_rows()["fig02"], {"route_scale": 1.0, "target_bearing_deg": 90.0})
+    >>> round(over["target_x"], 9), round(over["target_y"], 9)    # 12 sqrt(2) m due north
+    (0.0, 16.970562748)
+    """
+    sx, sy = row["start_x"], row["start_y"]
+    dx, dy = row["target_x"] - sx, row["target_y"] - sy
+    D0 = math.hypot(dx, dy)
+    if D0 == 0:
+        raise ValueError(f"{experiment}: the start is the target; the route has no direction")
+    ea0, en0 = (dx / D0, dy / D0), (-dy / D0, dx / D0)
+    D = D0 * values.get("route_scale", 1.0)
+    phi = math.radians(values["target_bearing_deg"]) if "target_bearing_deg" in values else math.atan2(dy, dx)
+    ea, en = (math.cos(phi), math.sin(phi)), (-math.sin(phi), math.cos(phi))
+    out = {"target_x": sx + D * ea[0], "target_y": sy + D * ea[1]}
+
+    theta = math.radians(row["theta0_deg"])
+    for name in ("heading_offset_deg", "wall_heading_offset_deg"):
+        if name in values:
+            theta = phi + math.radians(values[name])
+            out["theta0_deg"] = math.degrees(theta)
+    if "initial_speed" in values:
+        out["u0"] = values["initial_speed"] * math.cos(theta)
+        out["v0"] = values["initial_speed"] * math.sin(theta)
+
+    P = [(x - sx, y - sy) for x, y in zip(row["obstacles_x"], row["obstacles_y"])]
+    along = [p[0] * ea0[0] + p[1] * ea0[1] for p in P]
+    lateral = [p[0] * en0[0] + p[1] * en0[1] for p in P]
+    if P:
+        if "obstacle_along" in values:
+            along = [values["obstacle_along"] * D] * len(P)
+            lateral = [values["obstacle_lateral"]] * len(P)
+        elif "barrier_along" in values:
+            ca, cn = sum(along) / len(P), sum(lateral) / len(P)
+            k = values["barrier_spacing"]
+            along = [values["barrier_along"] * D + k * (a - ca) for a in along]
+            lateral = [values["barrier_lateral"] + k * (n - cn) for n in lateral]
+        elif "wall_lateral" in values:
+            cn = sum(lateral) / len(P)
+            along = [a * D / D0 for a in along]
+            lateral = [values["wall_lateral"] + (n - cn) for n in lateral]
+        else:
+            along = [a * D / D0 for a in along]
+        out["obstacles_x"] = _fmt(sx + a * ea[0] + n * en[0] for a, n in zip(along, lateral))
+        out["obstacles_y"] = _fmt(sy + a * ea[1] + n * en[1] for a, n in zip(along, lateral))
+    return out

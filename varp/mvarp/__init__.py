@@ -7,7 +7,7 @@ notebook 04).
     setups.py    rows of data/sphere_experiments.csv -> `SphereSetup`, ready to run
     metrics.py   trajectory measures on a manifold, and the numbers the claims of Figures 15-20 use
     figures.py   the figure of Figures 15-20: the sphere coloured by V, the path, the distances
-    report.py    what notebook 04 calls: run, draw, judge; the robustness study
+    report.py    what notebook 04 calls: run, draw, judge
 
 >>> from varp.mvarp import simulate, Source
 >>> from varp.manifolds import Euclidean

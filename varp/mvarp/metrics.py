@@ -321,26 +321,34 @@ def metrics(run, setup, settings: dict) -> dict:
     out["captured"] = _flag(cap is not None)
     out["orbit_radius"] = orbit_radius(run, q, start=cap) if cap is not None else NAN
     out["fraction_near"] = fraction_near(run, q, settings["capture_radius"])
-    out["reached_wide"] = _flag(first_arrival(run, q, settings["approach_radius"]) is not None)
     out["median_distance_second_half"] = float(np.median(d[half:]))
     out["coverage"] = coverage(run)
     out["visits"] = float(visits(run, q, settings["visit_radius"]))
+    out["visit_rate"] = out["visits"] / (max(last, 1) / 1000.0)   # entries per 1000 steps
 
     offset = np.degrees(np.abs(geodesic_offset(run, x0, q)))
     upto = arr + 1 if arr is not None else len(run)
     out["max_offset_before_arrival_deg"] = float(offset[:upto].max())
+    out["max_path_offset"] = float(offset.max())
     if arr is not None:
         w = abs(winding(run, q, start=arr))
         out["winding_after_arrival"] = w
+        out["turns_after_arrival"] = w
         out["turn_rate_after_arrival"] = w / max((last - arr) * h, h)
     else:
         out["winding_after_arrival"] = NAN
+        out["turns_after_arrival"] = NAN
         out["turn_rate_after_arrival"] = NAN
     out["winding_second_half"] = abs(winding(run, q, start=half))
     turning = signed_turning(run)
     t_total = len(run) * h
     out["turning_rate"] = float(np.abs(turning).sum()) / t_total
     out["turning_roughness"] = float(np.abs(np.diff(turning)).sum()) / t_total
+    # Turning per unit length over the steps every run of the table has (the first common_steps).
+    n_common = int(settings["common_steps"])
+    length = float(np.sum(Sphere(2).dist(positions(run)[:n_common], positions(run)[1:n_common + 1])))
+    out["turning_per_length_common"] = (float(np.abs(turning[:n_common]).sum()) / length
+                                        if length > 0 else NAN)
 
     if setup.obstacles:
         lr = min(o.lr for o in setup.obstacles)
@@ -351,6 +359,7 @@ def metrics(run, setup, settings: dict) -> dict:
         near = distance_to(run, first) <= settings["obstacle_near_factor"] * lr
         k = int(np.argmax(near)) if near.any() else len(run) - 1
         out["offset_until_near_obstacle_deg"] = float(offset[:k + 1].max())
+        out["max_offset_before_arrival_over_lr"] = math.radians(out["max_offset_before_arrival_deg"]) / lr
         if len(setup.obstacles) >= 3:
             # A barrier: the shorter great-circle arc through its southern- and northernmost obstacles.
             lats, lons = setup.row["obstacle_lat"], setup.row["obstacle_lon"]
@@ -361,7 +370,7 @@ def metrics(run, setup, settings: dict) -> dict:
             out["barrier_crossings"] = NAN
     else:
         for k in ("closest_obstacle", "closest_obstacle_over_lr", "offset_until_near_obstacle_deg",
-                  "barrier_crossings"):
+                  "max_offset_before_arrival_over_lr", "barrier_crossings"):
             out[k] = NAN
     return out
 

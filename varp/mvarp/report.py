@@ -1,5 +1,5 @@
 """What notebook 04 calls: run the S^2 panels of Figures 15-20, draw them, save them, judge the claims;
-and the robustness study: how often each claim holds when every parameter is moved by a few percent.
+(notebook 07 re-judges them across the unstated values and ±5 % changes: varp.studies.support).
 
 >>> report = SphereReport(experiment="fig15", figures_dir=None)
 >>> report.panels_of("fig15")
@@ -8,11 +8,9 @@ and the robustness study: how often each claim holds when every parameter is mov
 
 from __future__ import annotations
 
-import numpy as np
 import pandas as pd
 
 from .. import claims as C
-from .._checks import positive, whole_number
 from ..io import save_figure
 from ..paths import DATA
 from .figures import sphere_figure
@@ -20,41 +18,6 @@ from .metrics import metrics
 from .setups import SPHERE_TABLE, figure_of, sphere_rows, sphere_setup
 
 SPHERE_CLAIMS = DATA / "sphere_claims.csv"
-
-def check_robustness(seeds, spread) -> tuple[int, float]:
-    """The robustness study's parameters: a number of draws >= 0 and a spread in (0, 1)."""
-    seeds = whole_number("robustness_seeds", seeds, 0)
-    spread = positive("robustness_spread", spread)
-    if spread >= 1.0:
-        raise ValueError(f"robustness_spread must be below 1 (a factor in [1 - spread, 1 + spread] "
-                         f"must stay > 0), got {spread!r}")
-    return seeds, spread
-
-
-def perturbation_factors(names, seed: int, spread: float = 0.05) -> dict:
-    """Independent factors U[1 - spread, 1 + spread] for the named parameters (seeded)."""
-    rng = np.random.default_rng(seed)
-    return dict(zip(names, rng.uniform(1.0 - spread, 1.0 + spread, len(names)).tolist()))
-
-
-def perturbed_overrides(row: dict, factors: dict) -> dict:
-    """Overrides that multiply a row's values by `factors` (list-valued cells element by element)."""
-    out = {}
-    for name, f in factors.items():
-        value = row[name]
-        if isinstance(value, tuple):
-            if value:
-                out[name] = " ".join(repr(v * f) for v in value)
-        else:
-            out[name] = value * f
-    return out
-
-
-#: Parameters scaled in the robustness study of notebook 04: every value of a row that is a
-#: magnitude, a length, a speed or an angle (positions by their longitude), each by its own factor.
-PERTURBED = ("alpha", "mu", "speed0", "aim0", "Ca_T", "la_T", "Cr_T", "lr_T", "Cr_O", "lr_O",
-             "target_lon", "obstacle_lon")
-
 
 
 class SphereReport(C.ClaimsReport):
@@ -135,27 +98,3 @@ class SphereReport(C.ClaimsReport):
             save_figure(fig, self.figures_dir / f"{figure}.png")
         self.judge(pd.concat([self.claims_table(p) for p in panels], ignore_index=True))
         return fig
-
-    def robustness(self, panels, seeds, names=PERTURBED, spread: float = 0.05) -> pd.DataFrame:
-        """How often each claim of `panels` holds when the named parameters are all scaled by
-        independent factors in [1 - spread, 1 + spread] (one draw per seed, shared by the panels,
-        so that comparisons between panels stay meaningful)."""
-        held = {}
-        for seed in seeds:
-            factors = perturbation_factors(names, seed, spread)
-            sub = {}
-            for p in panels:
-                over = perturbed_overrides(self.rows[p], {k: f for k, f in factors.items()})
-                setup = self.build_setup(p, over)
-                sub[p] = self.compute_metrics(setup.simulate(), setup)
-            for p in panels:
-                mine = C.claims_for(self.claims, p)
-                needed = {p} | C.references(mine)
-                if not needed <= set(sub):
-                    continue
-                table = C.evaluate(mine, {e: sub[e] for e in needed})
-                for r in table.itertuples():
-                    held.setdefault((r.experiment, r.claim), []).append(bool(r.holds))
-        rows = [{"panel": p, "claim": c, "holds in": f"{sum(v)}/{len(v)}",
-                 "fraction": round(sum(v) / len(v), 2)} for (p, c), v in held.items()]
-        return pd.DataFrame(rows)

@@ -80,13 +80,14 @@ def sphere_rows(path=SPHERE_TABLE) -> dict:
 
 
 def sphere_setup(panel: str, overrides: dict | None = None, path=SPHERE_TABLE,
-                 method: str = "euler") -> SphereSetup:
+                 method: str = "euler", rows: dict | None = None) -> SphereSetup:
     """Build the set-up of one row (one panel) of `data/sphere_experiments.csv`.
 
     Positions are given in degrees of latitude and longitude; v^0 by its speed and its angle from
-    the direction of the target. Every value is checked before anything runs.
+    the direction of the target. Every value is checked before anything runs. `rows` (the table as
+    `sphere_rows` read it) spares re-reading the file in a batch of runs.
     """
-    row = pick(sphere_rows(path), panel, path)
+    row = pick(sphere_rows(path) if rows is None else rows, panel, path)
     row, applied = with_overrides(row, SPHERE_SCHEMA, overrides or {}, panel)
     where = f"{path} (panel {panel})"
     S2 = Sphere(2)
@@ -115,3 +116,39 @@ def sphere_setup(panel: str, overrides: dict | None = None, path=SPHERE_TABLE,
     model.check_run(setup.steps, setup.h, setup.mu, S2.ambient_dim)
     model.simulate(S2, setup.sources, setup.x0, setup.v0, setup.alpha, setup.mu, 1, setup.h)
     return setup
+
+
+def scene_overrides(row: dict, values: dict, panel: str = "") -> dict:
+    """Overrides that re-draw a row's unstated values (data/unstated_priors.csv) in its route's frame.
+
+    The rows put the start at (0, 0) and the target on the equator, so longitude runs along the route
+    and latitude across it: target_distance_deg moves the target (and the obstacles' longitudes in
+    proportion), obstacle_along_shift_deg / obstacle_lateral_shift_deg move every obstacle,
+    barrier_spacing spreads a barrier's latitudes about their mean; mu, aim0_deg and speed0 replace
+    the row's. Every other rotation of the scene is a symmetry of the sphere and is not drawn.
+
+    >>> scene_overrides(sphere_rows()["fig17"], {"target_distance_deg": 30.0, "mu": 3.0})
+    {'target_lon': 30.0, 'mu': 3.0, 'obstacle_lat': '0.0', 'obstacle_lon': '15.0'}
+    """
+    if (row["x0_lat"], row["x0_lon"], row["target_lat"]) != (0.0, 0.0, 0.0) or row["target_lon"] <= 0:
+        raise ValueError(f"{panel}: scene_overrides needs the start at (0, 0) and the target east on "
+                         f"the equator, got start ({row['x0_lat']}, {row['x0_lon']}), target "
+                         f"({row['target_lat']}, {row['target_lon']})")
+    out = {}
+    scale = 1.0
+    if "target_distance_deg" in values:
+        out["target_lon"] = values["target_distance_deg"]
+        scale = values["target_distance_deg"] / row["target_lon"]
+    for name, column in (("mu", "mu"), ("aim0_deg", "aim0"), ("speed0", "speed0")):
+        if name in values:
+            out[column] = values[name]
+    lats, lons = list(row["obstacle_lat"]), list(row["obstacle_lon"])
+    if lats:
+        if "barrier_spacing" in values:
+            mean = sum(lats) / len(lats)
+            lats = [mean + values["barrier_spacing"] * (a - mean) for a in lats]
+        lats = [a + values.get("obstacle_lateral_shift_deg", 0.0) for a in lats]
+        lons = [b * scale + values.get("obstacle_along_shift_deg", 0.0) for b in lons]
+        out["obstacle_lat"] = " ".join(repr(float(a)) for a in lats)
+        out["obstacle_lon"] = " ".join(repr(float(b)) for b in lons)
+    return out

@@ -172,3 +172,42 @@ def regimes(m, other, other_name, panels, rows: dict) -> Figure:
     axes[1].set_title("how far from the target it ends up" + _interpolated(m), fontsize=10)
     fig.suptitle(f"S²-VARP, Figures 15-16: {m.shape[0]} x {m.shape[1]} values of (alpha, C_a)")
     return fig
+
+
+_VERDICT_COLOURS = {"holds": "#2e7d32", "fails": "#c62828", "inconclusive": "#757575"}
+
+
+def support(table, title: str) -> Figure:
+    """Every claim's support: the share of draws in which it holds, with its Wilson 95 % interval, one
+    row per claim, coloured by the verdict at our geometry (`varp.studies.support.support` tables,
+    concatenated over models). The dashed line at 1/2 separates typical verdicts from lucky ones."""
+    models = list(dict.fromkeys(table["model"]))
+    heights = [max(3.0, 0.17 * (table["model"] == m).sum() + 1.2) for m in models]
+    fig = Figure(figsize=(11, sum(heights)), layout="constrained")
+    axes = fig.subplots(len(models), 1, gridspec_kw={"height_ratios": heights}, squeeze=False)[:, 0]
+    for ax, model in zip(axes, models):
+        t = table[table["model"] == model].reset_index(drop=True)
+        y = np.arange(len(t))[::-1]
+        for verdict, colour in _VERDICT_COLOURS.items():
+            sel = (t["verdict"] == verdict).to_numpy()
+            if not sel.any():
+                continue
+            f = t["holds_fraction"].to_numpy()[sel]
+            err = np.vstack([f - t["ci_low"].to_numpy()[sel], t["ci_high"].to_numpy()[sel] - f])
+            ax.errorbar(f, y[sel], xerr=err, fmt="o", ms=4, color=colour, capsize=2, lw=1,
+                        label=f"{verdict} at our geometry")
+        ax.axvline(0.5, color="k", ls="--", lw=0.8)
+        labels = [f"{e}: {c[:55]}" + (" [by construction]" if k == "construction" else "")
+                  for e, c, k in zip(t["experiment"], t["claim"], t["cls"])]
+        ax.set_yticks(y, labels, fontsize=7)
+        ax.set_ylim(-0.7, len(t) - 0.3)
+        ax.set_xlim(-0.02, 1.02)
+        ax.set_xlabel(f"share of {int(t['draws'].iloc[0])} draws in which the claim holds (95 % Wilson interval)")
+        ax.set_title(f"{'Kelly robot, Figs 2-14' if model == 'kelly' else 'S², Figs 15-20'}", fontsize=10)
+        ax.grid(axis="x", alpha=0.3)
+    legend = {}
+    for ax in axes:
+        legend.update(zip(*reversed(ax.get_legend_handles_labels())))
+    fig.legend(list(legend.values()), list(legend), loc="outside lower center", ncols=3, fontsize=9)
+    fig.suptitle(title)
+    return fig

@@ -307,15 +307,15 @@ def claims_across(model: str, variants: list, metrics: dict | None = None, *, co
     Returns
     -------
     pandas.DataFrame
-        One row per claim: experiment, claim, metric, threshold, then for each variant its value
-        (3 significant figures) and whether the claim holds, and ``flips`` (True when some variant's
-        verdict differs from another's).
+        One row per claim: experiment, claim, kind, rule, then for each variant its value
+        (3 significant figures) and its verdict (holds / fails / inconclusive), and ``flips`` (True
+        when some variant's verdict differs from another's).
     """
     checked = _check_variants(model, variants)
     if metrics is None:
         metrics = metrics_across(model, checked, compiled=compiled, client=client, workers=workers,
                                  progress=progress)
-    claims = C.read_claims(DATA / f"{model}_claims.csv")
+    claims = C.read_claims(DATA / f"{model}_claims.csv", model)
     tables = {}
     for method, h in checked:
         label = variant_label(method, h)
@@ -323,22 +323,22 @@ def claims_across(model: str, variants: list, metrics: dict | None = None, *, co
             raise ValueError(f"metrics has no variant {label!r}; it has {', '.join(metrics)}")
         tables[label] = C.evaluate(claims, metrics[label])
     first = tables[variant_label(*checked[0])]
-    out = first[["experiment", "claim", "metric", "threshold"]].copy()
+    out = first[["experiment", "claim", "kind", "rule"]].copy()
     for label, t in tables.items():
         out[label] = t["value"].to_numpy()
-        out[f"{label} holds"] = t["holds"].to_numpy()
-    holds = np.array([t["holds"].to_numpy() for t in tables.values()])
-    out["flips"] = (holds != holds[0]).any(axis=0)
+        out[f"{label} verdict"] = t["verdict"].to_numpy()
+    verdicts = np.array([t["verdict"].to_numpy() for t in tables.values()])
+    out["flips"] = (verdicts != verdicts[0]).any(axis=0)
     return out
 
 
 def flip_summary(table: pd.DataFrame) -> pd.DataFrame:
     """Per experiment: how many claims, how many hold under every variant, and which flip."""
-    holds_cols = [c for c in table.columns if c.endswith(" holds")]
+    cols = [c for c in table.columns if c.endswith(" verdict")]
     rows = []
     for exp, g in table.groupby("experiment", sort=False):
-        always = g[holds_cols].all(axis=1)
-        never = ~g[holds_cols].any(axis=1)
+        always = (g[cols] == "holds").all(axis=1)
+        never = (g[cols] == "fails").all(axis=1)
         rows.append({"experiment": exp, "claims": len(g), "hold in every variant": int(always.sum()),
                      "fail in every variant": int(never.sum()),
                      "flip": "; ".join(g.loc[g["flips"], "claim"]) or "-"})
@@ -347,10 +347,11 @@ def flip_summary(table: pd.DataFrame) -> pd.DataFrame:
 
 def compact(table: pd.DataFrame) -> pd.DataFrame:
     """A `claims_across` table for reading: per variant one column 'value ✓' or 'value ✗'."""
-    labels = [c[:-len(" holds")] for c in table.columns if c.endswith(" holds")]
+    labels = [c[:-len(" verdict")] for c in table.columns if c.endswith(" verdict")]
+    marks = {"holds": "✓", "fails": "✗", "inconclusive": "?"}
     out = table[["experiment", "claim"]].copy()
     for label in labels:
-        out[label] = [f"{v:g} {'✓' if h else '✗'}" for v, h in zip(table[label], table[f"{label} holds"])]
+        out[label] = [f"{v:g} {marks[h]}" for v, h in zip(table[label], table[f"{label} verdict"])]
     out["flips"] = ["FLIPS" if f else "" for f in table["flips"]]
     return out
 

@@ -25,7 +25,7 @@ from ..batch import run_threads
 from ..io import save_figure
 from ..paths import DATA, FIGURES
 from .metrics import grid_metrics, scaling_metrics, summarise
-from .model import SwarmRun, simulate
+from .model import SwarmRun, h_stable, simulate
 from .setups import experiment_job, load_experiments, regime_limits
 
 #: The rows run one at a time (their N, C, l are single numbers); the others are a grid and a scan.
@@ -55,7 +55,7 @@ def regime_grid(exp: dict, limits: dict, *, C_values=None, l_values=None, N=None
     runs = run_threads(simulate, [experiment_job(exp, N=N, C=C, l=l) for C, l in cells], workers=workers)
     rows = []
     for (C, l), run in zip(cells, runs):
-        rows.append(dict(C=C, l=l, C_l2=C * l * l, h_stable=C * l * l > 1.0, **summarise(run, limits)))
+        rows.append(dict(C=C, l=l, C_l2=C * l * l, h_stable=h_stable(C, l), **summarise(run, limits)))
     table = pd.DataFrame(rows)
     return (table, dict(zip(cells, runs))) if return_runs else table
 
@@ -140,7 +140,7 @@ class SwarmReport:
 
     def judge(self) -> pd.DataFrame:
         """Print the claims table; hold it to the recorded verdicts unless parameters were changed."""
-        table = claims.evaluate(claims.read_claims(SWARM_CLAIMS), self.metrics)
+        table = claims.evaluate(claims.read_claims(SWARM_CLAIMS, "swarm"), self.metrics)
         print(claims.report(table))
         if self.overrides:
             print("verdicts not checked against data/swarm_claims.csv: parameters overridden")
