@@ -79,8 +79,15 @@ SUPPORT_FIGS := figures/support_unstated.png figures/support_perturbed.png
 SUPPORT_DATA := data/claim_support.csv data/claim_robustness.csv
 SUPPORT_PARAMS := -p draws 200 -p robustness_draws 50 -p write_dir ../build/staging/support
 
+# Notebook 08 (fleets) makes its figures in one run; `make figures` re-judges 30 formations per fleet.
+FLEET_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp/*.py varp/fleets/*.py) \
+             varp/studies/support.py data/unstated_priors.csv $(wildcard data/fleet_*.csv data/sphere_fleet_*.csv)
+FLEET_NB := notebooks/08_cooperative_varp.ipynb
+FLEET_FIGS := $(addprefix figures/,fleet_orbit.png fleet_swap.png fleet_swap_off.png fleet_barrier.png \
+              fleet_mill.png fleet_arena.png sphere_fleet.png)
+
 # Longest first, so that `make -j2` keeps both cores busy to the end.
-FIGURES := $(SUPPORT_FIGS) $(MAPS_FIGS) $(SWARM_FIGS) $(NUMERICS_FIGS) $(KELLY_FIGS) $(SPHERE_FIGS)
+FIGURES := $(SUPPORT_FIGS) $(MAPS_FIGS) $(FLEET_FIGS) $(SWARM_FIGS) $(NUMERICS_FIGS) $(KELLY_FIGS) $(SPHERE_FIGS)
 # One `make figures` at a time in a tree: a second one, started while the first runs, stops at once
 # with a clear message instead of racing it for the same staging folders.
 FIGURES_LOCK := build/.figures.lock
@@ -176,6 +183,9 @@ $(NUMERICS_FIGS) &: $(NUMERICS_NB) $(NUMERICS_SRC) | $(STAMP)
 # the tables this writes; tests/test_claims.py runs it with 2 draws).
 $(SUPPORT_FIGS) $(SUPPORT_DATA) &: $(SUPPORT_NB) $(SUPPORT_SRC) | $(STAMP)
 	$(call run_group,support,$(SUPPORT_NB),$(SUPPORT_FIGS),$(SUPPORT_PARAMS),$(SUPPORT_DATA))
+
+$(FLEET_FIGS) &: $(FLEET_NB) $(FLEET_SRC) | $(STAMP)
+	$(call run_group,fleets,$(FLEET_NB),$(FLEET_FIGS),-p support_draws 30)
 
 # The full-size maps (100 x 100), adaptive; the committed notebook runs CI-sized 24 x 24 grids and
 # compares them with brute force (benchmarks/maps.py does that at full size).

@@ -19,7 +19,8 @@ from varp.studies import support as S
 
 ROOT = Path(__file__).resolve().parents[1]
 TABLES = {"kelly": DATA / "kelly_claims.csv", "sphere": DATA / "sphere_claims.csv",
-          "swarm": DATA / "swarm_claims.csv"}
+          "swarm": DATA / "swarm_claims.csv", "fleet": DATA / "fleet_claims.csv",
+          "sphere_fleet": DATA / "sphere_fleet_claims.csv"}
 
 
 def test_every_row_uses_its_kind_unchanged():
@@ -30,7 +31,7 @@ def test_every_row_uses_its_kind_unchanged():
         assert not {"metric", "op", "threshold"} & set(header), f"{path.name} carries its own thresholds"
         for c in C.read_claims(path, model):
             name = c["kind"].split()[-1]
-            k = kinds.get((name, model)) or kinds[(name, "all")]
+            k = C.kind_of(kinds, name, model)
             assert (c["metric"], c["op"], c["threshold"], c["margin"], c["cls"]) == \
                    (k["metric"], k["op"], k["threshold"], k["margin"], k["cls"]), c["claim"]
             assert c["negated"] == c["kind"].startswith("not ")

@@ -19,6 +19,7 @@ from varp.kelly.model import COLUMNS, wrap_angle
 from varp.kelly.setups import kelly_setup
 from varp.manifolds import Euclidean, Sphere, latlon_to_point
 from varp.mvarp import metrics as sm
+from varp.mvarp.setups import sphere_setup
 from varp.paths import SETTINGS
 from varp.potentials import Source
 from varp.swarm import metrics as wm
@@ -123,6 +124,65 @@ def test_wraps_and_unwrapped_heading(turns):
     back = wrap_angle(0.5 - np.linspace(0.0, TWO_PI * turns, 200 * turns + 1))   # clockwise: 0 -> 2 pi
     assert km.wrap_rises(back) == turns and km.wrap_drops(back) == 0
     assert km.wrap_drops([]) == 0 and km.wrap_rises([0.3]) == 0
+
+
+def test_reversal_share():
+    assert km.reversal_share([0.0, 1.0, 0.0, 1.0, 0.0]) == 1.0       # 3 reversals in 3 chances
+    assert km.reversal_share([0.0, 1.0, 0.0]) == 1.0
+    assert km.reversal_share([0.0, 1.0, 2.0, 3.0]) == 0.0
+    assert km.reversal_share([3.0, 1.0]) == 0.0 and km.reversal_share([]) == 0.0
+    # a flat stretch between a rise and a fall is one reversal, counted over d.size - 1 = 4 chances
+    assert km.reversal_share([0.0, 1.0, 1.0, 1.0, 0.0, -1.0]) == pytest.approx(1 / 4)
+    assert km.reversal_share([0.0, 1.0, 1.0, 2.0, 3.0]) == 0.0        # flat, then on up: none
+    # a sampled oscillation of period P = 40 steps, 5 periods: 2 reversals a period
+    s = np.sin(TWO_PI * (np.arange(201) + 0.5) / 40.0)
+    assert km.reversal_share(s) == pytest.approx(10 / 199)
+
+
+def test_segment_crossings():
+    a, b = (1.0, 2.0), (5.0, 4.0)                     # a tilted wall, length sqrt(20)
+    ab = np.array(b) - np.array(a)
+    normal = np.array([-ab[1], ab[0]]) / np.hypot(*ab)
+
+    def across(s, before=0.7, after=0.3):
+        """Two points on either side of the wall's line, the crossing at a + s (b - a)."""
+        p = np.array(a) + s * ab
+        return [p - before * normal, p + after * normal]
+
+    steps = across(0.25) + across(0.75, 0.2, 0.9)[::-1] + across(0.5)
+    x, y = np.array(steps).T
+    assert km.segment_crossings(x, y, a, b) == 3      # each pair crosses; the hops between pairs do not
+    assert km.segment_crossings(x, y, b, a) == 3
+    for s, expected in ((1.3, 0), (1.1, 0), (-0.2, 0), (0.999, 1), (0.001, 1)):
+        x, y = np.array(across(s)).T
+        assert km.segment_crossings(x, y, a, b) == expected, s
+    # slanted steps, 0.7 of the way across the line at a + s (b - a): the crossing point is interpolated
+    for s, expected in ((0.9, 1), (0.1, 1), (1.05, 0), (-0.05, 0)):
+        p0 = np.array(a) + (s - 0.35) * ab - 0.7 * normal
+        p1 = np.array(a) + (s + 0.15) * ab + 0.3 * normal
+        x, y = np.array([p0, p1]).T
+        assert km.segment_crossings(x, y, a, b) == expected, s
+    # crossings exactly at either end of the segment count
+    assert km.segment_crossings([0.0, 0.0], [-1.0, 1.0], (0.0, 0.0), (2.0, 0.0)) == 1
+    assert km.segment_crossings([2.0, 2.0], [1.0, -1.0], (0.0, 0.0), (2.0, 0.0)) == 1
+    # a step along the line's side only, and a path ending on the line, cross nothing
+    x, y = np.array(across(0.5)[:1] * 2 + [list(np.array(a) + 0.5 * ab)]).T
+    assert km.segment_crossings(x, y, a, b) == 0
+
+
+@pytest.mark.xfail(strict=True, reason="kelly.metrics.segment_crossings counts a step only when its ends are "
+                   "strictly on opposite sides, so a path through a sample lying exactly on the wall's line "
+                   "(side 0) crosses it without being counted")
+def test_a_crossing_through_a_sample_on_the_wall_counts():
+    assert km.segment_crossings([0.0, 1.0, 2.0], [0.0, 0.0, 0.0], (1.0, -1.0), (1.0, 1.0)) == 1
+
+def test_bulge_height_shown():
+    assert km.bulge_height_shown(np.array([0.0, 2.0]), np.array([-6.0, 2.0])) == 0.25
+    # read at the highest point of V, not at the bulge's own peak
+    assert km.bulge_height_shown(np.array([3.0, 1.0, 0.0]), np.array([0.0, 2.0, -2.0])) == 0.25
+    assert km.bulge_height_shown(np.array([0.0, 0.5]), np.array([-0.2, 0.5])) == pytest.approx(0.5 / 0.7)
+    assert math.isnan(km.bulge_height_shown(np.zeros(3), np.ones(3)))
+    assert math.isnan(km.bulge_height_shown(np.ones(2), np.full(2, 2.0)))
 
 
 # =====================================================================================================
@@ -368,10 +428,121 @@ def test_obstacle_metrics_of_a_row_and_of_one_obstacle(fig02):
 
 
 def test_plot_extent_holds_the_sources_and_the_run(fig02):
-    setup = replace(fig02, obstacles=(Source((14.0, -3.0), Cr=1.0, lr=0.5),))
-    assert km.plot_extent(setup) == (-2.0, 16.0, -5.0, 14.0)
-    run = pd.DataFrame({"x": [-1.0, 20.0], "y": [0.0, 30.0]})
-    assert km.plot_extent(setup, run, margin=1.0) == (-2.0, 21.0, -4.0, 31.0)
+    setup = replace(fig02, start=(1.0, -2.0), target=Source((16.0, 5.0), Ca=4.0, la=5.0),
+                    obstacles=(Source((14.0, -3.0), Cr=1.0, lr=0.5),))
+    assert km.plot_extent(setup) == (-1.0, 18.0, -5.0, 7.0)
+    run = pd.DataFrame({"x": [3.0, 20.0], "y": [0.0, 30.0]})     # x within the sources' range at one end
+    assert km.plot_extent(setup, run, margin=1.0) == (0.0, 21.0, -4.0, 31.0)
+
+
+def test_bulge_height_shown_of_a_target_and_an_obstacle(fig02):
+    """V (eq 4) peaks at the obstacle, C_r - C_a e^{-d/l_a}, and bottoms at the target, -C_a + C_r e^{-d/l_r};
+    both are grid points. The graph shows the obstacle's C_r over that span."""
+    setup = replace(fig02, obstacles=(Source((6.0, 0.0), Cr=3.0, lr=0.5),))
+    m = km.metrics(orbit_run(fig02), setup, KELLY_SETTINGS)
+    d = math.dist((6.0, 0.0), (12.0, 12.0))
+    top, bottom = 3.0 - 4.0 * math.exp(-d / 5.0), -4.0 + 3.0 * math.exp(-d / 0.5)
+    assert m["bulge_height_shown"] == pytest.approx(3.0 / (top - bottom), rel=1e-9)
+    assert math.isnan(km.metrics(orbit_run(fig02), fig02, KELLY_SETTINGS)["bulge_height_shown"])
+
+
+def test_ratios_to_alpha_path_offset_and_turning_over_the_common_window(fig02):
+    run = orbit_run(fig02)
+    m = km.metrics(run, fig02, dict(KELLY_SETTINGS, final_window=PER_TURN * H, common_window=10.0))
+    assert m["fan_mismatch_over_alpha"] == pytest.approx(BUMP["A"] / fig02.alpha, rel=1e-14)
+    assert m["thrust_spread_final_over_alpha"] == pytest.approx(2 * WOBBLE / fig02.alpha, rel=1e-12)
+    assert m["max_path_offset"] == m["max_lateral_deviation"] == pytest.approx(R_ORBIT, rel=1e-12)
+    # the first 10 s (rows 0..1000): half the way in, and the heading's swing up to +20 deg and back
+    D = math.dist(fig02.start, fig02.target.position)
+    assert m["turning_per_length_common"] == pytest.approx(2 * math.radians(SWING_DEG) / ((D - R_ORBIT) / 2),
+                                                           rel=1e-9)
+    assert math.isnan(km.metrics(heading_run(0.3, 1.0), fig02, KELLY_SETTINGS)["turning_per_length_common"])
+
+
+def test_arrival_at_the_second_row_leaves_one_row_before_it(fig02):
+    run = heading_run(0.3, 2.5, r=0.4)
+    run.loc[0, "x"] = 15.0                           # only row 0 is outside the arrival radius
+    m = km.metrics(run, fig02, KELLY_SETTINGS)
+    assert m["arrival_time"] == pytest.approx(H)
+    assert m["heading_range_before_arrival_deg"] == 0.0
+    assert m["heading_range_on_approach_deg"] == 0.0   # an arrival at row 1 ends the approach there
+    assert m["wrap_drops_before_arrival"] == 0.0
+
+
+def test_short_windows_keep_two_rows(fig02):
+    run = orbit_run(fig02)
+    q = np.array(fig02.target.position)
+    run.loc[run.index[-1], ["x", "y"]] = q + (0.5, 0.0)          # the last row 0.5 m out
+    run.loc[run.index[-3:], "FL"] = [0.5, 0.0, 0.3]              # the left fan jumps at the last rows
+    m = km.metrics(run, fig02, dict(KELLY_SETTINGS, settle_time=0.0, orbit_window=H, final_window=H))
+    assert m["orbit_radius"] == pytest.approx(0.5 * (R_ORBIT + 0.5), rel=1e-12)     # the last 2 rows
+    assert m["thrust_spread_final"] == pytest.approx(0.3, rel=1e-12)               # F_L's, not F_R's
+
+
+def test_thrust_variation_and_reversals_of_a_run_not_starting_at_zero(fig02):
+    run = heading_run(0.3, 0.5, rows=101)
+    run["t"] += 7.0                                  # a window cut out of a longer run
+    run["FL"] = 0.1 + 0.01 * (-1.0) ** np.arange(101)   # chatter: every step reverses
+    run["FR"] = np.linspace(0.1, 0.2, 101)              # a ramp: none does
+    m = km.metrics(run, fig02, KELLY_SETTINGS)
+    assert m["thrust_variation_rate"] == pytest.approx((100 * 0.02 + 0.1) / (2 * 100 * H), rel=1e-12)
+    assert m["thrust_reversal_share"] == pytest.approx(0.5, rel=1e-14)
+
+
+def test_turning_per_metre_of_a_short_path(fig02):
+    run = heading_run(0.3, 1.0)
+    run["x"] = 15.0 + np.linspace(0.0, 0.5, len(run))   # half a metre while turning once
+    m = km.metrics(run, fig02, KELLY_SETTINGS)
+    assert m["path_length"] == pytest.approx(0.5, rel=1e-12)
+    assert m["turning_per_metre"] == pytest.approx(TWO_PI / 0.5, rel=1e-12)
+    assert m["turning_per_length_common"] == pytest.approx(TWO_PI / 0.5, rel=1e-12)   # 300 s: all of it
+
+
+def test_first_turn_is_read_against_the_first_row(fig02):
+    run = heading_run(0.3, 0.0)
+    run.loc[1:, "theta"] = 0.3 + math.radians(15.0)      # a 15 degree turn in the first step
+    m = km.metrics(run, fig02, KELLY_SETTINGS)
+    assert m["initial_turn_direction"] == 1.0
+
+
+def test_the_bend_needs_more_than_the_bend_fraction(fig02):
+    run = heading_run(0.3, 0.0)
+    threshold = KELLY_SETTINGS["bend_fraction"] * fig02.alpha
+    run["FR"], run["FL"] = threshold, 0.0                # exactly at the limit: not yet a bend
+    assert math.isnan(km.metrics(run, fig02, KELLY_SETTINGS)["bend_onset_time"])
+    run.loc[run.index[100:], "FL"] = -1e-9
+    m = km.metrics(run, fig02, KELLY_SETTINGS)
+    assert m["bend_onset_time"] == pytest.approx(100 * H) and m["bend_direction"] == 1.0
+    run.loc[run.index[50], ["FR", "FL"]] = (0.0, threshold * 1.001)
+    assert km.metrics(run, fig02, KELLY_SETTINGS)["bend_direction"] == -1.0
+
+
+def test_which_side_of_a_wall_the_run_ends_on_and_how_often_it_crosses():
+    """A wall along x = 6 from (6, 0) to (6, 6); the start (1, 8) is left of it. The path runs down to
+    y = 3, right across the wall, back, up to y = 4.5 and right across again, sampled every 0.5 m
+    a quarter off x = 6."""
+    setup = replace(kelly_setup("fig02"), start=(1.0, 8.0),
+                    obstacles=(Source((6.0, 0.0), Cr=3.0, lr=0.4), Source((6.0, 6.0), Cr=3.0, lr=0.3)))
+    legs = [(np.linspace(1.0, 2.25, 7), np.linspace(8.0, 3.0, 7)), (np.arange(2.25, 7.3, 0.5), 3.0),
+            (np.arange(7.25, 5.2, -0.5), 3.0), (5.25, np.linspace(3.0, 4.5, 4)), (np.arange(5.25, 8.3, 0.5), 4.5)]
+    xs = np.concatenate([np.broadcast_arrays(a, b)[0] for a, b in legs])
+    ys = np.concatenate([np.broadcast_arrays(a, b)[1] for a, b in legs])
+    rows = len(xs)
+    z = np.zeros(rows)
+    data = dict(t=np.arange(rows) * H, x=xs, y=ys, u=z, v=z, theta=z, omega=z, FR=z + 0.1, FL=z + 0.1)
+    run = pd.DataFrame({c: data[c] for c in COLUMNS})
+    m = km.metrics(run, setup, KELLY_SETTINGS)
+    assert m["ends_on_start_side"] == 0.0            # it ends at x = 8.25, right of the wall
+    assert m["barrier_crossings"] == 3.0
+    clear = [math.hypot(0.25, 3.0), math.hypot(0.25, 1.5)]   # from (6 -+ 0.25, 3) and (6 -+ 0.25, 4.5)
+    assert m["closest_obstacle"] == m["min_obstacle_clearance"] == pytest.approx(min(clear), rel=1e-12)
+    assert m["closest_obstacle_over_lr"] == pytest.approx(min(clear[0] / 0.4, clear[1] / 0.3), rel=1e-12)
+    run.loc[run.index[-1], "x"] = 4.0
+    assert km.metrics(run, setup, KELLY_SETTINGS)["ends_on_start_side"] == 1.0
+    # the same path against a wall along y = 5: the start is above it, the end (x = 4, y = 4.5) below
+    across = replace(setup, obstacles=(Source((0.0, 5.0), Cr=3.0, lr=0.4), Source((9.0, 5.0), Cr=3.0, lr=0.3)))
+    m = km.metrics(run, across, KELLY_SETTINGS)
+    assert m["ends_on_start_side"] == 0.0 and m["barrier_crossings"] == 1.0
 
 
 # =====================================================================================================
@@ -411,9 +582,8 @@ def small_circle_round(p, rho, turns, n=3001, clockwise=False):
     return as_run(X, V)
 
 
-def great_circle_arc(a, b, n=1001, through=None):
-    """The shorter great-circle arc from a to b (or the whole arc from a through `through` back), with
-    unit velocities along it."""
+def great_circle_arc(a, b, n=1001):
+    """The shorter great-circle arc from a to b in n rows, with unit velocities along it, and its length."""
     a = np.asarray(a, dtype=float)
     w = S2.log(a, b)
     L = float(np.linalg.norm(w))
@@ -465,16 +635,13 @@ def test_winding_round_any_point_has_the_orientation_seen_from_outside(turns, cl
 
 def test_path_length_of_a_great_circle_arc_and_a_small_circle():
     run, L = great_circle_arc(latlon_to_point(-30, 15), latlon_to_point(40, 100))
-    assert path_length_ok(run, L)
+    assert L == pytest.approx(float(S2.dist(latlon_to_point(-30, 15), latlon_to_point(40, 100))), rel=1e-15)
+    assert sm.path_length(run) == pytest.approx(L, rel=1e-13)
     rho = 0.35
     loop = small_circle_round(CENTRE, rho, 2, n=8001)
     chord = 2 * math.asin(math.sin(rho) * math.sin(math.pi * 2 / 8000))   # geodesic chord of one step
     assert sm.path_length(loop) == pytest.approx(8000 * chord, rel=1e-12)
     assert sm.path_length(loop.iloc[:1]) == 0.0
-
-
-def path_length_ok(run, L):
-    return sm.path_length(run) == pytest.approx(L, rel=1e-13)
 
 
 @pytest.mark.parametrize("rho", [0.1, 0.5, 1.2])
@@ -511,6 +678,7 @@ def test_visits_count_separate_entries():
     assert sm.visits(there_and_back, q, r) == 3
     assert sm.visits(out, q, r) == 1
     assert sm.visits(out, latlon_to_point(0, 0), r) == 1            # a start inside counts once
+    assert sm.visits(out, latlon_to_point(0, 0), math.radians(0.5)) == 1   # ... also when it leaves at once
     assert sm.visits(pd.concat([back, out], ignore_index=True), latlon_to_point(0, 0), r) == 1
     assert sm.visits(pd.concat([out, back], ignore_index=True), latlon_to_point(0, 0), r) == 2
     assert sm.visits(out, latlon_to_point(60, 45), r) == 0
@@ -543,6 +711,14 @@ def test_barrier_crossings_of_a_zig_zag():
     assert sm.barrier_crossings(as_run(latlon_to_point([0, 0], [0, 15])), a, b) == 0
 
 
+@pytest.mark.xfail(strict=True, reason="mvarp.metrics.barrier_crossings counts a step only when x.n changes sign "
+                   "strictly, so a path through a sample lying exactly on the barrier's great circle (here the "
+                   "prime meridian, sampled at whole degrees of longitude) crosses it without being counted")
+def test_a_barrier_crossing_through_a_sample_on_the_arc_counts():
+    a, b = latlon_to_point(-5, 0), latlon_to_point(5, 0)
+    path = as_run(latlon_to_point(np.zeros(5), np.arange(-2.0, 3.0)))
+    assert sm.barrier_crossings(path, a, b) == 1
+
 def test_coverage_counts_cells():
     one = as_run(np.tile(latlon_to_point(30, 30), (50, 1)))
     assert sm.coverage(one) == pytest.approx(1 / 648)
@@ -555,6 +731,269 @@ def test_coverage_counts_cells():
     # cells are equal in area: bands of equal height in x3 (Archimedes)
     assert sm.coverage(as_run(latlon_to_point([math.degrees(math.asin(0.95))], [0.0])), n_bands=2,
                        n_sectors=1) == 0.5
+
+
+def test_radius_boundaries_are_inclusive():
+    """Within means d <= radius: a radius equal to a row's distance takes that row."""
+    run = great_circle_arc(latlon_to_point(0, 0), latlon_to_point(0, 90), n=91)[0]
+    q = latlon_to_point(0, 45)
+    d = sm.distance_to(run, q)
+    r = float(d[40])                                   # 5 degrees, to the last bit
+    assert sm.first_arrival(run, q, r) == 40
+    assert sm.capture_step(run, latlon_to_point(0, 90), float(sm.distance_to(run, latlon_to_point(0, 90))[80])) == 80
+    assert sm.fraction_near(run, q, r) == pytest.approx(np.count_nonzero(d <= r) / 91)
+    assert sm.visits(run.iloc[:41], q, r) == 1         # the last row sits on the ball's edge
+
+
+def test_distances_in_the_plane_use_the_manifold_given():
+    """Every distance-based measure takes the manifold: here R^2, where the default (the circle S^1
+    of a 2-column run) would refuse these points."""
+    E2 = Euclidean(2)
+    x = np.linspace(0.0, 10.0, 11)
+    run = as_run(np.stack([x, np.zeros_like(x)], axis=1), np.tile([1.0, 0.0], (11, 1)))
+    q = [4.0, 3.0]
+    assert sm.distance_to(run, q, E2)[4] == 3.0 and sm.distance_to(run, q, E2)[0] == 5.0
+    assert sm.first_arrival(run, q, 3.5, manifold=E2) == 3          # (3, 0) is sqrt 10 < 3.5 away
+    assert sm.capture_step(run, [10.0, 0.0], 2.0, manifold=E2) == 8
+    assert sm.closest_approach(run, q, manifold=E2) == (3.0, 4)
+    assert sm.fraction_near(run, q, 3.5, manifold=E2) == pytest.approx(3 / 11)
+    assert sm.orbit_radius(run, q, start=4, manifold=E2) == pytest.approx(math.hypot(3.0, 3.0))
+    assert sm.visits(run, q, 3.5, manifold=E2) == 1
+    assert sm.path_length(run, manifold=E2) == 10.0
+    assert sm.total_turning(run, manifold=E2) == 0.0
+    np.testing.assert_array_equal(sm.signed_turning(run, manifold=E2), np.zeros(10))
+    with pytest.raises(ValueError, match="not on"):
+        sm.distance_to(run, q)
+
+
+def test_a_two_column_run_defaults_to_the_circle():
+    phi = np.linspace(0.0, math.pi, 7)
+    run = as_run(np.stack([np.cos(phi), np.sin(phi)], axis=1))
+    np.testing.assert_allclose(sm.distance_to(run, [1.0, 0.0]), phi, rtol=0, atol=1e-15)
+    assert sm.path_length(run) == pytest.approx(math.pi, rel=1e-14)
+    with pytest.raises(ValueError, match="no default sphere"):
+        sm.distance_to(as_run(np.ones((3, 1))), [1.0])
+    with pytest.raises(ValueError, match="manifold must be"):
+        sm.distance_to(run, [1.0, 0.0], manifold="S1")
+
+
+def test_run_columns_are_checked():
+    run = small_circle_round(CENTRE, 0.1, 1, n=5)
+    for dropped in ("x1", "v1", "v3"):
+        with pytest.raises(ValueError, match="columns x1..xk"):
+            sm.positions(run.drop(columns=dropped))
+    with pytest.raises(ValueError, match="pandas DataFrame"):
+        sm.positions(run.to_numpy())
+    assert sm.positions(run).shape == sm.velocities(run).shape == (5, 3)
+    np.testing.assert_array_equal(sm.velocities(run), run[["v1", "v2", "v3"]].to_numpy())
+
+
+def test_winding_round_a_coordinate_axis_and_of_short_runs():
+    """Round the point (1, 0, 0) itself the first candidate of the frame, e_1 projected, vanishes."""
+    p = latlon_to_point(0.0, 0.0)
+    run = small_circle_round(p, 0.3, 3)
+    assert sm.winding(run, p) == pytest.approx(3.0, abs=1e-9)
+    assert sm.winding(run.iloc[:1], p) == 0.0
+    quarter = small_circle_round(p, 0.3, 0.25, n=2)  # two rows a quarter turn apart
+    assert sm.winding(quarter, p) == pytest.approx(0.25, abs=1e-12)
+    # a row exactly at the point has no direction and is skipped: from 0.6 pi to 1.4 pi round p is
+    # +0.4 turn, while an angle 0 counted for it would make the second step unwrap the other way
+    e1, e2 = frame_at(p)
+    ends = [math.cos(0.3) * p + math.sin(0.3) * (math.cos(a) * e1 + math.sin(a) * e2) for a in (0.6 * math.pi, 1.4 * math.pi)]
+    assert sm.winding(as_run(np.stack(ends)), p) == pytest.approx(0.4, abs=1e-12)
+    assert sm.winding(as_run(np.stack([ends[0], p, ends[1]])), p) == pytest.approx(0.4, abs=1e-12)
+
+
+def test_turning_of_a_single_step():
+    run = small_circle_round(CENTRE, 0.5, 1, n=401)
+    two = run.iloc[:2]
+    assert sm.total_turning(two) == pytest.approx(sm.total_turning(run) / 400, rel=1e-9)
+    assert sm.signed_turning(two).shape == (1,)
+    assert sm.signed_turning(two)[0] == pytest.approx(sm.total_turning(run) / 400, rel=1e-9)
+    with pytest.raises(ValueError, match="2-dimensional"):
+        sm.signed_turning(as_run(np.eye(4)[:2]), manifold=Sphere(3))
+
+
+def test_barrier_crossings_where_the_steps_straddle_the_arc_unevenly():
+    """Steps from lon 19.3 to 20.3 deg: the crossing point is found by interpolation, 70 % along."""
+    a, b = latlon_to_point(-10, 20), latlon_to_point(10, 20)
+    lon = np.arange(0.3, 40.0, 1.0)
+    for lat, expected in ((9.9, 1), (10.1, 0), (-9.9, 1), (0.0, 1)):
+        assert sm.barrier_crossings(as_run(latlon_to_point(np.full_like(lon, lat), lon)), a, b) == expected, lat
+    with pytest.raises(ValueError, match="fix no arc"):
+        sm.barrier_crossings(as_run(latlon_to_point(np.zeros(3), lon[:3])), a, a)
+
+
+def test_coverage_cells_at_the_pole_and_the_date_line():
+    """x3 = 1 and lon = 180 degrees are the top band's and the last sector's far edges: same cells."""
+    date_line = as_run(np.stack([[-1.0, 0.0, 0.0], latlon_to_point(0.5, 179.5)]))
+    assert sm.coverage(date_line) == pytest.approx(1 / 648)
+    top = as_run(np.stack([[0.0, 0.0, 1.0], latlon_to_point(89.0, 0.5)]))      # the pole's longitude is 0
+    assert sm.coverage(top) == pytest.approx(1 / 648)
+
+
+# --- varp.mvarp.metrics.metrics: along the equator to the target, then N turns round it --------------
+
+SPHERE_STATED = dict(arrival_radius=0.1, capture_radius=0.2, visit_radius=0.5, common_steps=500,
+                     obstacle_near_factor=2.0)
+SPHERE_SETTINGS = {**read_settings(SETTINGS, "sphere"), **SPHERE_STATED}
+RHO, N_IN, S2_PER_TURN, S2_TURNS = 0.05, 450, 400, 2
+
+
+def sphere_orbit_run():
+    """fig15a's start (0, 0) and target (0, 45): N_IN rows east along the equator to RHO short of the
+    target, then S2_TURNS counter-clockwise turns round it at radius RHO (from its west point, so
+    first south), with unit velocities."""
+    lon = (45.0 - math.degrees(RHO)) * np.arange(N_IN) / N_IN
+    X_in = latlon_to_point(np.zeros(N_IN), lon)
+    V_in = np.stack([-np.sin(np.radians(lon)), np.cos(np.radians(lon)), np.zeros(N_IN)], axis=1)
+    q = latlon_to_point(0.0, 45.0)
+    east, north = np.array([-math.sin(math.pi / 4), math.cos(math.pi / 4), 0.0]), np.array([0.0, 0.0, 1.0])
+    phi = math.pi + TWO_PI * np.arange(S2_PER_TURN * S2_TURNS + 1) / S2_PER_TURN
+    c, s = np.cos(phi)[:, None], np.sin(phi)[:, None]
+    X = math.cos(RHO) * q + math.sin(RHO) * (c * east + s * north)
+    V = -s * east + c * north
+    return as_run(np.vstack([X_in, X]), np.vstack([V_in, V]))
+
+
+def test_sphere_metrics_of_an_approach_and_an_orbit():
+    setup = sphere_setup("fig15a")
+    run = sphere_orbit_run()
+    m = sm.metrics(run, setup, SPHERE_SETTINGS)
+    rows = len(run)
+    last = rows - 1
+    step_deg = (45.0 - math.degrees(RHO)) / N_IN
+    # on the way in d(n) = 45 deg - n step_deg
+    arrival = math.ceil((45.0 - math.degrees(0.1)) / step_deg)
+    capture = math.ceil((45.0 - math.degrees(0.2)) / step_deg)
+    assert m["min_target_distance"] == pytest.approx(RHO, rel=1e-12)
+    assert m["arrival_step"] == arrival and m["captured"] == 1.0
+    assert m["orbit_radius"] == pytest.approx(RHO, rel=1e-12)            # most rows from capture are on the orbit
+    assert m["fraction_near"] == pytest.approx((N_IN - capture + rows - N_IN) / rows)
+    assert m["median_distance_second_half"] == pytest.approx(RHO, rel=1e-12)
+    assert m["visits"] == 1.0 and m["visit_rate"] == pytest.approx(1000 / last)
+    # cells: the equator band (x3 = 0 is band 9) in the sectors of lon 0-10 ... 40-50, and the orbit's
+    # southern half in band 8, sector 40-50
+    assert m["coverage"] == pytest.approx(6 / 648)
+    assert m["max_offset_before_arrival_deg"] == pytest.approx(0.0, abs=1e-12)
+    assert m["max_path_offset"] == pytest.approx(math.degrees(RHO), rel=1e-12)
+    assert m["winding_after_arrival"] == m["turns_after_arrival"] == pytest.approx(S2_TURNS, abs=1e-9)
+    assert m["turn_rate_after_arrival"] == pytest.approx(S2_TURNS / ((last - arrival) * setup.h), rel=1e-9)
+    half = last // 2
+    assert m["winding_second_half"] == pytest.approx(S2_TURNS * (last - half) / (S2_PER_TURN * S2_TURNS), abs=1e-9)
+    # turning: a right angle onto the orbit (east to south), then kappa ds a step, 2 pi N cos(RHO) in all
+    orbit = TWO_PI * S2_TURNS * math.cos(RHO)
+    per_step = orbit / (S2_PER_TURN * S2_TURNS)
+    t_total = rows * setup.h
+    assert m["turning_rate"] == pytest.approx((math.pi / 2 + orbit) / t_total, rel=1e-6)
+    assert m["turning_roughness"] == pytest.approx((math.pi / 2 + math.pi / 2 + per_step) / t_total, rel=1e-6)
+    # the first 500 steps: the way in (pi/4 - RHO), the corner and 50 steps of the orbit
+    chord = 2 * math.asin(math.sin(RHO) * math.sin(math.pi / S2_PER_TURN))
+    assert m["turning_per_length_common"] == pytest.approx((math.pi / 2 + 50 * per_step)
+                                                           / (math.pi / 4 - RHO + 50 * chord), rel=1e-6)
+    for k in ("closest_obstacle", "closest_obstacle_over_lr", "offset_until_near_obstacle_deg",
+              "max_offset_before_arrival_over_lr", "barrier_crossings"):
+        assert math.isnan(m[k])
+
+
+def test_sphere_metrics_that_never_arrive():
+    setup = sphere_setup("fig15a")
+    lon = np.linspace(0.0, 10.0, 601)                  # stops 35 degrees short, farther than visit_radius
+    east = np.stack([-np.sin(np.radians(lon)), np.cos(np.radians(lon)), np.zeros_like(lon)], axis=1)
+    run = as_run(latlon_to_point(np.zeros_like(lon), lon), east)
+    m = sm.metrics(run, setup, SPHERE_SETTINGS)
+    assert math.isnan(m["arrival_step"]) and m["captured"] == 0.0 and math.isnan(m["orbit_radius"])
+    assert math.isnan(m["winding_after_arrival"]) and math.isnan(m["turn_rate_after_arrival"])
+    assert math.isnan(m["turns_after_arrival"])
+    assert m["visits"] == 0.0 and m["fraction_near"] == 0.0
+    assert m["max_offset_before_arrival_deg"] == pytest.approx(0.0, abs=1e-12)
+
+
+def five_rows():
+    """(lat, lon) = (0, 0), (1, 10), (2, 20), (3, 44), (6, 45): arrives (within 0.1 rad of (0, 45)) at
+    row 3, and the geodesic offset from the equator (the great circle start -> target) is the latitude."""
+    return as_run(latlon_to_point([0.0, 1.0, 2.0, 3.0, 6.0], [0.0, 10.0, 20.0, 44.0, 45.0]))
+
+
+def test_sphere_metrics_of_five_rows():
+    base = sphere_setup("fig20a")
+    settings = dict(SPHERE_SETTINGS, common_steps=4)
+    run = five_rows()
+    q = latlon_to_point(0.0, 45.0)
+    d = sm.distance_to(run, q)
+    # near the first obstacle (within 2 x the smallest l_r, 0.2 rad) from row 1 on
+    obstacles = (Source(tuple(latlon_to_point(2.0, 21.0)), Cr=4.0, lr=0.1),
+                 Source(tuple(latlon_to_point(-30.0, 90.0)), Cr=4.0, lr=0.12))
+    setup = replace(base, obstacles=obstacles)
+    m = sm.metrics(run, setup, settings)
+    assert m["arrival_step"] == 3 and m["captured"] == 1.0
+    assert m["orbit_radius"] == pytest.approx(0.5 * (d[3] + d[4]), rel=1e-12)     # the median from row 3
+    assert m["max_offset_before_arrival_deg"] == pytest.approx(3.0, rel=1e-12)
+    assert m["max_path_offset"] == pytest.approx(6.0, rel=1e-12)
+    assert m["max_offset_before_arrival_over_lr"] == pytest.approx(math.radians(3.0) / 0.1, rel=1e-12)
+    assert m["offset_until_near_obstacle_deg"] == pytest.approx(1.0, rel=1e-12)
+    # the winding after arrival is the turn from the direction q -> row 3 to q -> row 4 only
+    assert m["winding_after_arrival"] == pytest.approx(abs(sm.winding(run.iloc[3:], q)), abs=1e-15)
+    assert m["winding_after_arrival"] != pytest.approx(abs(sm.winding(run, q)), abs=1e-3)
+    assert math.isnan(m["barrier_crossings"])            # two obstacles are no barrier
+    # never near the first obstacle: the offset over the whole run
+    far = replace(base, obstacles=obstacles[::-1])
+    assert sm.metrics(run, far, settings)["offset_until_near_obstacle_deg"] == pytest.approx(6.0, rel=1e-12)
+    # visits per 1000 steps, for a run of a single step
+    two = as_run(np.stack([q, latlon_to_point(1.0, 45.0)]))
+    assert sm.metrics(two, setup, dict(settings, common_steps=1))["visit_rate"] == pytest.approx(1000.0)
+
+
+def test_sphere_metrics_of_an_agent_at_rest():
+    run = as_run(np.tile(latlon_to_point(0.0, 20.0), (601, 1)))
+    m = sm.metrics(run, sphere_setup("fig15a"), SPHERE_SETTINGS)
+    assert math.isnan(m["turning_per_length_common"])   # no length to turn along
+    assert m["turning_rate"] == 0.0 and m["coverage"] == pytest.approx(1 / 648)
+
+
+def test_the_barrier_arc_joins_the_southern_and_the_northern_obstacle():
+    """Obstacles at (0, 20), (-5, 50), (5, 60): the arc from (-5, 50) to (5, 60) is never crossed; an arc
+    taking the first obstacle's longitude for either end would cross the equator at lon 35 or 40."""
+    base = sphere_setup("fig20a")
+    lats, lons = [0.0, -5.0, 5.0], [20.0, 50.0, 60.0]
+    obstacles = tuple(Source(tuple(latlon_to_point(a, b)), Cr=4.0, lr=0.1) for a, b in zip(lats, lons))
+    setup = replace(base, obstacles=obstacles, row={**base.row, "obstacle_lat": lats, "obstacle_lon": lons})
+    assert sm.metrics(sphere_orbit_run(), setup, SPHERE_SETTINGS)["barrier_crossings"] == 0.0
+
+
+@pytest.mark.xfail(strict=True, raises=ValueError,
+                   reason="mvarp.metrics.metrics: turning_per_length_common takes positions[:common_steps] and "
+                          "positions[1:common_steps + 1], which differ in length for a run of fewer than "
+                          "common_steps + 1 rows (a panel shortened by a steps override), and numpy refuses to "
+                          "broadcast them; the Kelly twin clips its window to the run")
+def test_sphere_metrics_of_a_run_shorter_than_the_common_window():
+    m = sm.metrics(sphere_orbit_run().iloc[:300], sphere_setup("fig15a"), SPHERE_SETTINGS)
+    assert math.isnan(m["arrival_step"])               # no arrival in 300 rows, but no error either
+    assert m["turning_per_length_common"] == pytest.approx(0.0, abs=1e-9)   # the way in is a great circle
+
+
+@pytest.mark.parametrize("lats, crossings", [((-5.0, 0.0, 5.0), 1), ((3.0, 9.0, 6.0), 0)])
+def test_sphere_obstacle_metrics_of_a_barrier(lats, crossings):
+    """A barrier of three obstacles on the meridian lon 30: across the equator (crossed once on the way
+    in), or north of it from lat 3 (passed 3 degrees south of its first, lowest obstacle). The way in
+    stays on the equator, the great circle from the start to the target, until it is near the first."""
+    base = sphere_setup("fig20a")
+    obstacles = tuple(Source(tuple(latlon_to_point(lat, 30.0)), Cr=4.0, lr=lr)
+                      for lat, lr in zip(lats, (0.1, 0.07, 0.12)))
+    setup = replace(base, obstacles=obstacles, row={**base.row, "obstacle_lat": list(lats),
+                                                    "obstacle_lon": [30.0] * 3})
+    run = sphere_orbit_run()
+    m = sm.metrics(run, setup, SPHERE_SETTINGS)
+    assert m["barrier_crossings"] == crossings
+    closest = [sm.closest_approach(run, o.position)[0] for o in obstacles]
+    # the sample of the way in nearest lon 30 is within a step of it: the equator is |lat| away
+    for lat, c in zip(lats, closest):
+        assert c == pytest.approx(math.radians(abs(lat)), abs=math.radians(0.1))
+    assert m["closest_obstacle"] == pytest.approx(min(closest), rel=1e-12)
+    assert m["closest_obstacle_over_lr"] == pytest.approx(min(c / o.lr for c, o in zip(closest, obstacles)),
+                                                          rel=1e-12)
+    assert m["offset_until_near_obstacle_deg"] == pytest.approx(0.0, abs=1e-12)
+    assert m["max_offset_before_arrival_over_lr"] == pytest.approx(0.0, abs=1e-12)
 
 
 # =====================================================================================================
@@ -676,7 +1115,9 @@ def test_summarise_averages_P_and_M_over_the_tail():
     out = wm.summarise(run, SWARM_LIMITS, tail=0.25)      # the last 5: 2 flocking, 3 milling
     assert out["P"] == pytest.approx(2 / 5, abs=1e-12)
     assert out["M"] == pytest.approx(3 / 5, abs=1e-12)
-    assert wm.summarise(run, SWARM_LIMITS, tail=1e-9)["P"] == pytest.approx(0.0, abs=1e-12)  # at least 1
+    # a tail shorter than a frame still takes one: the last, a mill (the one before it flocks)
+    assert wm.summarise(spinning_ring_run(frames=20, flock_frames=19), SWARM_LIMITS, tail=1e-9)["P"] == \
+        pytest.approx(0.0, abs=1e-12)
     with pytest.raises(ValueError, match="tail"):
         wm.summarise(run, SWARM_LIMITS, tail=0.0)
 
@@ -693,7 +1134,8 @@ def test_grid_and_scaling_metrics():
     table["h_stable"] = True
     assert math.isnan(wm.grid_metrics(table)["catastrophic_bound_fraction"])
     table["h_stable"] = False
-    assert math.isnan(wm.grid_metrics(table)["h_stable_bound_fraction"])
+    g = wm.grid_metrics(table)
+    assert math.isnan(g["h_stable_bound_fraction"]) and g["catastrophic_bound_fraction"] == pytest.approx(4 / 6)
     scan = pd.DataFrame({"N": [100, 200, 400], "Rg": [2.0, 2.5, 3.0], "nn": [0.5, 0.45, 0.4]})
     assert wm.scaling_metrics(scan) == {"Rg_ratio": 1.5, "nn_ratio": pytest.approx(0.8), "fixed_density_Rg_ratio": 2.0}
 

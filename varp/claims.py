@@ -96,12 +96,18 @@ def read_kinds(path=KINDS) -> dict:
     return out
 
 
+#: Tables whose claims also use another model's kinds, in the same units: a fleet of Kelly robots
+#: "reaches" as one robot does, and its mill is the swarm's.
+KIND_FALLBACK = {"fleet": ("kelly", "swarm"), "sphere_fleet": ("sphere",)}
+
+
 def kind_of(kinds: dict, name: str, model: str) -> dict:
-    """The definition of kind `name` for `model` (its own, else the one for every model)."""
-    for key in ((name, model), (name, "all")):
+    """The definition of kind `name` for `model`: its own, else that of a model it borrows from
+    (`KIND_FALLBACK`), else the one for every model."""
+    for key in [(name, model), *((name, m) for m in KIND_FALLBACK.get(model, ())), (name, "all")]:
         if key in kinds:
             return kinds[key]
-    known = sorted({k for k, m in kinds if m in (model, "all")})
+    known = sorted({k for k, m in kinds if m in (model, *KIND_FALLBACK.get(model, ()), "all")})
     raise ValueError(f"kind {name!r} is not defined for model {model!r} in {KINDS.name}; known: "
                      f"{', '.join(known)}")
 
@@ -310,14 +316,16 @@ class ClaimsReport:
         Where figures are saved (None: not saved). With overrides it must not be `figures/`.
     method : str
         The integrator every run uses.
+    settings_model : str, optional
+        Whose rows of data/metric_settings.csv the metrics use (default: `model`'s).
     """
 
     def __init__(self, rows: dict, claims_path: Path, model: str, overrides: dict | None,
-                 figures_dir, method: str):
+                 figures_dir, method: str, settings_model: str | None = None):
         self.rows = rows
         self.claims_path = claims_path
         self.claims = read_claims(claims_path, model)
-        self.settings = read_settings(SETTINGS, model)
+        self.settings = read_settings(SETTINGS, settings_model or model)
         self.method = method
         self.overrides = {k: v for k, v in (overrides or {}).items() if v is not None}
         self.figures_dir = Path(figures_dir) if folder("figures_dir", figures_dir) is not None else None

@@ -200,6 +200,70 @@ def _kelly_record(state0, alpha, src, robot, h, steps, rk4, out):
     return -1
 
 
+@njit(cache=True, nogil=True)
+def fleet_record(state0, alpha, src, pair, robot, h, steps, out):
+    """N robots, each steered in the sources' field plus the pair potential of every other robot at
+    the same step (section 2.2's rule, `varp.kelly.fleet`), all advanced by forward Euler (eqs 29-32):
+    out[n, i, 2:] = (x, y, u, v, theta, Omega, F_R, F_L) of robot i at step n.
+
+    `state0` is (N, 6), `src` every robot's sources (N, S, 6), `pair` the pair's (k_a, l_a, k_r, l_r) of
+    `potentials.slope_columns`. The arithmetic is `varp.kelly.fleet.simulate`'s, in its order, so the
+    numbers are the same bit for bit. Returns -1, or the step at which a state stopped being finite.
+    """
+    m, mu, J, psi, r_f = robot[0], robot[1], robot[2], robot[3], robot[4]
+    n = state0.shape[0]
+    S = state0.copy()
+    R = np.empty((n, 6))
+    active = n > 1 and (pair[0] != 0.0 or pair[2] != 0.0)
+    for k in range(steps + 1):
+        for i in range(n):
+            x, y, u, v, th, om = S[i, 0], S[i, 1], S[i, 2], S[i, 3], S[i, 4], S[i, 5]
+            g = _kelly_field(src[i], x, y)
+            gx, gy = g[0], g[1]
+            if active:
+                px = 0.0
+                py = 0.0
+                for j in range(n):
+                    if j == i:
+                        continue
+                    dx = x - S[j, 0]
+                    dy = y - S[j, 1]
+                    d = math.sqrt(dx * dx + dy * dy)
+                    if d == 0.0:
+                        continue
+                    slope = 0.0
+                    if pair[0] != 0.0:
+                        slope += pair[0] * math.exp(-d / pair[1])
+                    if pair[2] != 0.0:
+                        slope += pair[2] * math.exp(-d / pair[3])
+                    f = slope / d
+                    px += f * dx
+                    py += f * dy
+                gx += px
+                gy += py
+            r = _kelly_rates(gx, gy, alpha, m, mu, J, psi, r_f, u, v, th, om)
+            for c in range(6):
+                R[i, c] = r[c]
+                out[k, i, 2 + c] = S[i, c]
+            out[k, i, 8] = r[6]
+            out[k, i, 9] = r[7]
+        if k == steps:
+            break
+        for i in range(n):
+            total = 0.0
+            for c in range(6):
+                S[i, c] = S[i, c] + h * R[i, c]
+                total += S[i, c]
+            if not math.isfinite(total):
+                return k + 1
+    return -1
+
+
+def robot_array(robot) -> np.ndarray:
+    """A Robot's constants (m, mu, J, psi, r_f) as the compiled loops take them."""
+    return np.array([robot.m, robot.mu, robot.J, robot.psi, robot.r_f])
+
+
 def _kelly_chunk(state0, alpha, src, robot, h, steps, rk4, arrival_radius, collision_radius,
                  stop_reached, stop_collided):
     out = np.empty((state0.shape[0], len(_SUMMARY)))

@@ -49,6 +49,7 @@ SUPPORT = DATA / "claim_support.csv"
 ROBUSTNESS = DATA / "claim_robustness.csv"
 MODELS = ("kelly", "sphere")
 MODES = ("unstated", "perturbed")
+PRIOR_MODELS = (*MODELS, "fleet", "sphere_fleet")
 PRIOR_COLUMNS = ("model", "name", "low", "high", "unit", "applies", "stated", "chosen", "why")
 #: The stated values the ±5 % study scales, each by its own factor in [1 - spread, 1 + spread].
 STATED = {"kelly": ("alpha", "Ca_T", "la_T", "Cr_O", "lr_O"),
@@ -57,7 +58,7 @@ STATED = {"kelly": ("alpha", "Ca_T", "la_T", "Cr_O", "lr_O"),
 
 def read_priors(model: str, path=PRIORS) -> list[dict]:
     """The rows of `data/unstated_priors.csv` for `model`, checked: low <= chosen <= high."""
-    model = choice("model", model, MODELS)
+    model = choice("model", model, PRIOR_MODELS)
     path = Path(path)
     out = []
     with path.open(newline="") as fh:

@@ -1,0 +1,86 @@
+"""From a fleet run to the numbers its claims use: the worst robot (the claim must hold for every one),
+the closest pair, the mill order and how much the law asks of the fans.
+
+    metrics(run, setup, settings)   {name: number} for one fleet run (a `varp.kelly.fleet` table)
+
+Per-robot measures are `varp.kelly.metrics`'s (distance to its own target, arrival, turns round it);
+the mill order M is `varp.swarm`'s normalised angular momentum about the fleet's centre.
+
+>>> from varp.fleets.setups import fleet_setup
+>>> from varp.tables import read_settings
+>>> from varp.paths import SETTINGS
+>>> setup = fleet_setup("fleet_swap", {"t_final": 20.0})
+>>> m = metrics(setup.simulate(), setup, read_settings(SETTINGS, "kelly"))
+>>> 6.0 < m["min_pair_distance"] < 8.0     # 20 s in: closing in from the 8 m square's corners
+True
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..kelly import fleet
+from ..kelly.metrics import arrival_index, distance_to, lateral_deviation, turns_about
+from ..manifolds import Sphere
+from ..mvarp import fleet as mvarp_fleet
+from ..swarm.model import angular_momentum
+
+NAN = float("nan")
+
+
+def metrics(run, setup, settings: dict) -> dict:
+    """Every metric of data/fleet_claims.csv, from one run of `setup`."""
+    n = setup.n
+    h = setup.h
+    Z = run[["x", "y"]].to_numpy().reshape(-1, n, 2)
+    V = run[["u", "v"]].to_numpy().reshape(-1, n, 2)
+    F = run[["FR", "FL"]].to_numpy().reshape(-1, n, 2)
+    t = run["t"].to_numpy()[::n]
+    closest, arrivals, turns, start_side = [], [], [], []
+    for i, target in enumerate(setup.targets):
+        q = target.position
+        d = distance_to(Z[:, i, 0], Z[:, i, 1], q)
+        closest.append(float(d.min()))
+        ia = arrival_index(d, settings["arrival_radius"])
+        arrivals.append(float(t[ia]) if ia is not None else NAN)
+        if ia is not None:
+            settle = min(ia + int(round(settings["settle_time"] / h)), len(t) - 1)
+            turns.append(abs(turns_about(Z[settle:, i, 0], Z[settle:, i, 1], q)))
+        else:
+            turns.append(NAN)
+        obstacles = [o for o in setup.obstacles if o not in setup.walls]
+        if len(obstacles) > 1:
+            a, b = obstacles[0].position, obstacles[-1].position
+            side = lateral_deviation(np.array([Z[0, i, 0], Z[-1, i, 0]]), np.array([Z[0, i, 1], Z[-1, i, 1]]), a, b)
+            start_side.append(float(np.sign(side[0]) == np.sign(side[1])))
+    out = {"min_target_distance": max(closest),                       # the worst robot's closest approach
+           "arrival_time": max(arrivals) if all(math.isfinite(a) for a in arrivals) else NAN,
+           "turns_after_arrival": min(turns) if all(math.isfinite(x) for x in turns) else NAN,
+           "ends_on_start_side": max(start_side) if start_side else NAN}
+    pair = fleet.pair_distance(run)
+    out["min_pair_distance"] = float(pair.min())
+    out["min_pair_distance_over_lr"] = out["min_pair_distance"] / setup.pair[3]
+    tail = slice(len(t) - max(2, len(t) // 10), len(t))
+    out["M"] = float(np.mean(angular_momentum(Z[tail], V[tail]))) if n > 1 else NAN
+    limit = setup.row["fan_limit"]
+    outside = (F < 0.0) | (F > limit)
+    out["thrust_outside_limits_share"] = float(outside.any(axis=2).mean())
+    out["max_thrust"] = float(F.max())
+    out["min_thrust"] = float(F.min())
+    out["max_excess"] = float(max(F.max() - limit, -F.min(), 0.0))
+    return out
+
+
+def sphere_metrics(run, setup) -> dict:
+    """The metrics of data/sphere_fleet_claims.csv from one S^2 fleet run: the worst agent's closest
+    approach to the target (rad) and the closest pair over the pair potential's l_r."""
+    S2 = Sphere(2)
+    n = setup.n
+    X = run[["x1", "x2", "x3"]].to_numpy().reshape(-1, n, 3)
+    q = np.asarray(setup.target.position)
+    closest = [float(S2.dist(X[:, i], q).min()) for i in range(n)]
+    pair = mvarp_fleet.pair_distance(S2, run)
+    return {"min_target_distance": max(closest), "min_pair_distance": float(pair.min()),
+            "min_pair_distance_over_lr": float(pair.min()) / setup.row["lr_pair"]}

@@ -1,0 +1,105 @@
+"""What notebook 08 calls: run a fleet of data/fleet_experiments.csv, draw it, judge its claims
+(data/fleet_claims.csv), tabulate what the law asks of the fans, and re-judge every claim over the
+formation the paper leaves unstated (`support`).
+
+>>> report = FleetReport("fleet_swap", figures_dir=None)
+>>> report.selected
+['fleet_swap']
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from .. import claims as C
+from .._checks import whole_number
+from ..io import save_figure
+from ..paths import DATA
+from ..studies.support import draw_values, read_priors, typical
+from .figures import fleet_figure, sphere_fleet_figure
+from .metrics import metrics, sphere_metrics
+from .setups import FLEET_TABLE, fleet_rows, fleet_setup, formation_overrides, sphere_fleet_setup
+
+FLEET_CLAIMS = DATA / "fleet_claims.csv"
+SPHERE_FLEET_CLAIMS = DATA / "sphere_fleet_claims.csv"
+
+
+def show_sphere_fleet(experiment: str = "sphere_fleet", figures_dir=None):
+    """Run, draw and judge the S^2 fleet (data/sphere_fleet_experiments.csv, data/sphere_fleet_claims.csv)."""
+    setup = sphere_fleet_setup(experiment)
+    run = setup.simulate()
+    claims = C.read_claims(SPHERE_FLEET_CLAIMS, "sphere_fleet")
+    keep = C.kind_of(C.read_kinds(), "keeps_apart", "sphere_fleet")["threshold"] * setup.row["lr_pair"]
+    fig = sphere_fleet_figure(run, setup, f"{setup.row['label']} ({experiment})", keep)
+    if figures_dir is not None:
+        save_figure(fig, Path(figures_dir) / f"{experiment}.png")
+    table = C.evaluate(C.claims_for(claims, experiment), {experiment: sphere_metrics(run, setup)})
+    print(C.report(table))
+    C.check(table)
+    return fig
+
+
+class FleetReport(C.ClaimsReport):
+    """The fleets of one notebook run: "all", one row of data/fleet_experiments.csv, or several
+    separated by spaces."""
+
+    def __init__(self, experiment: str = "all", figures_dir=None):
+        super().__init__(fleet_rows(), FLEET_CLAIMS, "fleet", None, figures_dir, "euler", settings_model="kelly")
+        chosen = list(self.rows) if experiment == "all" else str(experiment).split()
+        unknown = [e for e in chosen if e not in self.rows]
+        if not chosen or unknown:
+            raise ValueError(f"experiment must be 'all' or rows of {FLEET_TABLE.name}, got {experiment!r}; "
+                             f"rows: {', '.join(self.rows)}")
+        self.select(chosen)
+        self.safety = C.kind_of(C.read_kinds(), "keeps_apart", "fleet")["threshold"]
+
+    def build_setup(self, exp, overrides):
+        return fleet_setup(exp, overrides, rows=self.rows)
+
+    def compute_metrics(self, run, setup):
+        return metrics(run, setup, self.settings)
+
+    def show(self, exp: str):
+        """Run, draw and judge one fleet; returns its Figure (None when not selected)."""
+        if not self.is_selected(exp):
+            print(f"{exp}: not selected in this run")
+            return None
+        fig = fleet_figure(self.run(exp), self.setup(exp), f"{self.rows[exp]['label']} ({exp})", self.safety)
+        if self.figures_dir is not None:
+            save_figure(fig, self.figures_dir / f"{exp}.png")
+        if C.claims_for(self.claims, exp):
+            self.judge(self.claims_table(exp))
+        return fig
+
+    def fan_limits(self) -> pd.DataFrame:
+        """How often, and by how much, the law asks of a fan more than it can give (0 to 4.5 N)."""
+        rows = []
+        for e in self.selected:
+            m = self.metrics(e)
+            rows.append({"experiment": e, "robot-steps outside [0, 4.5] N": f"{100 * m['thrust_outside_limits_share']:.1f} %",
+                         "largest thrust (N)": round(m["max_thrust"], 2), "smallest (N)": round(m["min_thrust"], 2)})
+        return pd.DataFrame(rows)
+
+    def support(self, draws: int, seed: int = 0) -> pd.DataFrame:
+        """Every claim of the selected fleets re-judged in `draws` draws of the formation (spacing,
+        orientation, headings: data/unstated_priors.csv, model fleet), shared by the fleets of a draw."""
+        draws = whole_number("support_draws", draws, 1)
+        priors = read_priors("fleet")
+        needed = sorted(set(self.selected) | C.references([c for c in self.claims if c["experiment"] in self.selected]))
+        held = {}
+        for k in range(draws):
+            values = draw_values(priors, seed + k)
+            found = {}
+            for e in needed:
+                setup = fleet_setup(e, formation_overrides(self.rows[e], values), rows=self.rows)
+                found[e] = metrics(setup.simulate(), setup, self.settings)
+            mine = [c for c in self.claims if c["experiment"] in self.selected]
+            for r in C.evaluate(mine, found).itertuples():
+                held.setdefault((r.experiment, r.claim), []).append(r.verdict == "holds")
+        out = C.support_table(held)
+        recorded = {(c["experiment"], c["claim"]): c["expected"] for c in self.claims}
+        out.insert(2, "verdict", [recorded[(e, c)] for e, c in zip(out["experiment"], out["claim"])])
+        out["typical"] = [typical(v, f) for v, f in zip(out["verdict"], out["holds_fraction"])]
+        return out
