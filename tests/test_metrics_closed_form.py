@@ -156,11 +156,12 @@ def test_segment_crossings():
     for s, expected in ((1.3, 0), (1.1, 0), (-0.2, 0), (0.999, 1), (0.001, 1)):
         x, y = np.array(across(s)).T
         assert km.segment_crossings(x, y, a, b) == expected, s
-    # slanted steps, 0.7 of the way across the line at a + s (b - a): the crossing point is interpolated
+    # slanted steps, 0.7 of the way from 1.4 before the line to 0.6 past it, crossing at a + s (b - a):
+    # the crossing point is interpolated along the step (a row first, far on the start side)
     for s, expected in ((0.9, 1), (0.1, 1), (1.05, 0), (-0.05, 0)):
-        p0 = np.array(a) + (s - 0.35) * ab - 0.7 * normal
-        p1 = np.array(a) + (s + 0.15) * ab + 0.3 * normal
-        x, y = np.array([p0, p1]).T
+        p0 = np.array(a) + (s - 0.35) * ab - 1.4 * normal
+        p1 = np.array(a) + (s + 0.15) * ab + 0.6 * normal
+        x, y = np.array([p0 - 5.0 * normal + 3.0 * ab, p0, p1]).T
         assert km.segment_crossings(x, y, a, b) == expected, s
     # crossings exactly at either end of the segment count
     assert km.segment_crossings([0.0, 0.0], [-1.0, 1.0], (0.0, 0.0), (2.0, 0.0)) == 1
@@ -170,11 +171,18 @@ def test_segment_crossings():
     assert km.segment_crossings(x, y, a, b) == 0
 
 
-@pytest.mark.xfail(strict=True, reason="kelly.metrics.segment_crossings counts a step only when its ends are "
-                   "strictly on opposite sides, so a path through a sample lying exactly on the wall's line "
-                   "(side 0) crosses it without being counted")
-def test_a_crossing_through_a_sample_on_the_wall_counts():
-    assert km.segment_crossings([0.0, 1.0, 2.0], [0.0, 0.0, 0.0], (1.0, -1.0), (1.0, 1.0)) == 1
+def test_a_crossing_through_a_sample_on_the_wall_counts_once():
+    """A sample exactly on the wall's line (side 0) is skipped: through it is one crossing, onto it and
+    back is none (a step that merely ends on the line used to hide the crossing)."""
+    wall = (1.0, -1.0), (1.0, 1.0)
+    assert km.segment_crossings([0.0, 1.0, 2.0], [0.0, 0.0, 0.0], *wall) == 1
+    # the crossing is at the sample on the line, (1, 0.8), 0.9 of the way along the wall: the next
+    # sample (2, 5) is beyond the wall's end, so the crossing must be read at the sample itself
+    assert km.segment_crossings([0.0, 1.0, 2.0], [0.0, 0.8, 5.0], *wall) == 1
+    assert km.segment_crossings([0.0, 1.0, 1.0, 2.0], [0.0, 0.0, 0.5, 0.5], *wall) == 1
+    assert km.segment_crossings([0.0, 1.0, 0.0], [0.0, 0.0, 0.0], *wall) == 0
+    assert km.segment_crossings([0.0, 1.0, 2.0], [5.0, 5.0, 5.0], *wall) == 0    # beyond the wall's end
+    assert km.segment_crossings([1.0, 1.0], [0.0, 0.5], *wall) == 0              # along it
 
 def test_bulge_height_shown():
     assert km.bulge_height_shown(np.array([0.0, 2.0]), np.array([-6.0, 2.0])) == 0.25
@@ -423,7 +431,7 @@ def test_obstacle_metrics_of_a_row_and_of_one_obstacle(fig02):
     disc = math.pi * (0.5 * math.log(30.0)) ** 2
     assert m["bulge_area"] == pytest.approx(2 * disc, rel=0.02)
     one = km.metrics(run, replace(fig02, obstacles=row[:1]), dict(KELLY_SETTINGS, bulge_level=1.0))
-    assert math.isnan(one["ends_on_start_side"])
+    assert math.isnan(one["ends_on_start_side"]) and math.isnan(one["barrier_crossings"])
     assert one["bulge_area"] == pytest.approx(math.pi * (0.5 * math.log(3.0)) ** 2, rel=0.05)
 
 
@@ -711,13 +719,19 @@ def test_barrier_crossings_of_a_zig_zag():
     assert sm.barrier_crossings(as_run(latlon_to_point([0, 0], [0, 15])), a, b) == 0
 
 
-@pytest.mark.xfail(strict=True, reason="mvarp.metrics.barrier_crossings counts a step only when x.n changes sign "
-                   "strictly, so a path through a sample lying exactly on the barrier's great circle (here the "
-                   "prime meridian, sampled at whole degrees of longitude) crosses it without being counted")
-def test_a_barrier_crossing_through_a_sample_on_the_arc_counts():
+def test_a_barrier_crossing_through_a_sample_on_the_arc_counts_once():
+    """The arc on the prime meridian, the path sampled at whole degrees of longitude: the sample at
+    lon 0 lies exactly on the great circle (x2 = 0), so through it is one crossing, onto it and back none."""
     a, b = latlon_to_point(-5, 0), latlon_to_point(5, 0)
-    path = as_run(latlon_to_point(np.zeros(5), np.arange(-2.0, 3.0)))
-    assert sm.barrier_crossings(path, a, b) == 1
+
+    def lat0(lon):
+        return as_run(latlon_to_point(np.zeros(len(lon)), np.array(lon, dtype=float)))
+
+    assert sm.barrier_crossings(lat0([-2, -1, 0, 1, 2]), a, b) == 1
+    assert sm.barrier_crossings(lat0([-2, -1, 0, 0, 1]), a, b) == 1
+    assert sm.barrier_crossings(lat0([-2, -1, 0, -1]), a, b) == 0
+    north = as_run(latlon_to_point(np.full(3, 20.0), np.array([-1.0, 0.0, 1.0])))   # past the arc's end
+    assert sm.barrier_crossings(north, a, b) == 0
 
 def test_coverage_counts_cells():
     one = as_run(np.tile(latlon_to_point(30, 30), (50, 1)))
@@ -799,7 +813,8 @@ def test_winding_round_a_coordinate_axis_and_of_short_runs():
     # a row exactly at the point has no direction and is skipped: from 0.6 pi to 1.4 pi round p is
     # +0.4 turn, while an angle 0 counted for it would make the second step unwrap the other way
     e1, e2 = frame_at(p)
-    ends = [math.cos(0.3) * p + math.sin(0.3) * (math.cos(a) * e1 + math.sin(a) * e2) for a in (0.6 * math.pi, 1.4 * math.pi)]
+    ends = [math.cos(0.3) * p + math.sin(0.3) * (math.cos(a) * e1 + math.sin(a) * e2)
+            for a in (0.6 * math.pi, 1.4 * math.pi)]
     assert sm.winding(as_run(np.stack(ends)), p) == pytest.approx(0.4, abs=1e-12)
     assert sm.winding(as_run(np.stack([ends[0], p, ends[1]])), p) == pytest.approx(0.4, abs=1e-12)
 
@@ -961,15 +976,21 @@ def test_the_barrier_arc_joins_the_southern_and_the_northern_obstacle():
     assert sm.metrics(sphere_orbit_run(), setup, SPHERE_SETTINGS)["barrier_crossings"] == 0.0
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError,
-                   reason="mvarp.metrics.metrics: turning_per_length_common takes positions[:common_steps] and "
-                          "positions[1:common_steps + 1], which differ in length for a run of fewer than "
-                          "common_steps + 1 rows (a panel shortened by a steps override), and numpy refuses to "
-                          "broadcast them; the Kelly twin clips its window to the run")
 def test_sphere_metrics_of_a_run_shorter_than_the_common_window():
+    """A panel shortened by a steps override (300 rows < common_steps + 1): the window is the run (it
+    used to take positions[:500] against positions[1:501], arrays of 300 and 299 rows)."""
     m = sm.metrics(sphere_orbit_run().iloc[:300], sphere_setup("fig15a"), SPHERE_SETTINGS)
     assert math.isnan(m["arrival_step"])               # no arrival in 300 rows, but no error either
     assert m["turning_per_length_common"] == pytest.approx(0.0, abs=1e-9)   # the way in is a great circle
+    # rows 400-700: the last 50 steps of the way in, the corner and 250 steps of the orbit, all counted
+    late = sphere_orbit_run().iloc[400:701].reset_index(drop=True)
+    late["step"] = np.arange(len(late))                # a run of its own, from step 0 as simulate's
+    m = sm.metrics(late, sphere_setup("fig15a"), SPHERE_SETTINGS)
+    step = math.radians((45.0 - math.degrees(RHO)) / N_IN)
+    per_step = TWO_PI * math.cos(RHO) / S2_PER_TURN
+    chord = 2 * math.asin(math.sin(RHO) * math.sin(math.pi / S2_PER_TURN))
+    assert m["turning_per_length_common"] == pytest.approx((math.pi / 2 + 250 * per_step) / (50 * step + 250 * chord),
+                                                           rel=1e-6)
 
 
 @pytest.mark.parametrize("lats, crossings", [((-5.0, 0.0, 5.0), 1), ((3.0, 9.0, 6.0), 0)])

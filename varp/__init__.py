@@ -15,7 +15,10 @@ The package has one folder per part of the paper, each with the same rooms:
     kelly/       section 3, eqs 3-32: the Kelly robot and its fan-thrust law (notebooks 02-03)
     manifolds/   section 4.1: the manifold protocol, `Sphere(n)` (eq 53), `Euclidean(n)`
     mvarp/       sections 4.2-4.4, eqs 36-53: M-VARP and the S^2 experiments (notebook 04)
-    studies/     beyond the paper: integrators (notebook 05), maps (notebook 06)
+    studies/     beyond the paper: integrators (notebook 05), maps (notebook 06), the support of
+                 every claim over what the paper leaves unstated (notebook 07)
+    fleets/      beyond the paper: fleets under section 2.2's multi-vehicle rule (notebook 08); the
+                 models are kelly/fleet.py and mvarp/fleet.py
 
 and, shared by all of them:
 
@@ -42,6 +45,8 @@ Equation index: where each equation of the paper that the code implements lives.
     eq 42       varp.mvarp.model.control_field
     eq 52       varp.mvarp.model.simulate
     eq 53       varp.manifolds.sphere.Sphere    (twins: varp.manifolds.compiled)
+
+    section 2.2's multi-vehicle rule (eq 3)   varp.kelly.fleet.simulate, varp.mvarp.fleet.simulate
 """
 
 __version__ = "0.2.0"

@@ -41,6 +41,28 @@ def show_sphere_fleet(experiment: str = "sphere_fleet", figures_dir=None):
     return fig
 
 
+def sphere_fleet_support(draws: int, experiment: str = "sphere_fleet", seed: int = 0) -> pd.DataFrame:
+    """The S^2 fleet's claims re-judged in `draws` draws of its spacing, aim and friction
+    (data/unstated_priors.csv, model sphere_fleet)."""
+    draws = whole_number("support_draws", draws, 1)
+    priors = read_priors("sphere_fleet")
+    claims = C.claims_for(C.read_claims(SPHERE_FLEET_CLAIMS, "sphere_fleet"), experiment)
+    row = sphere_fleet_setup(experiment).row
+    held = {}
+    for k in range(draws):
+        v = draw_values(priors, seed + k)
+        mid = sum(row["starts_lat"]) / len(row["starts_lat"])
+        over = {"starts_lat": " ".join(repr(mid + v["start_spacing"] * (a - mid)) for a in row["starts_lat"]),
+                "aim_deg": " ".join(repr(a + v["aim_offset_deg"]) for a in row["aim_deg"]), "mu": v["mu"]}
+        setup = sphere_fleet_setup(experiment, over)
+        for r in C.evaluate(claims, {experiment: sphere_metrics(setup.simulate(), setup)}).itertuples():
+            held.setdefault((r.experiment, r.claim), []).append(r.verdict == "holds")
+    out = C.support_table(held)
+    out.insert(2, "verdict", [c["expected"] for c in claims])
+    out["typical"] = [typical(v, f) for v, f in zip(out["verdict"], out["holds_fraction"])]
+    return out
+
+
 class FleetReport(C.ClaimsReport):
     """The fleets of one notebook run: "all", one row of data/fleet_experiments.csv, or several
     separated by spaces."""

@@ -113,12 +113,16 @@ def segment_crossings(x, y, a, b) -> int:
     0
     """
     side = lateral_deviation(x, y, a, b)
-    idx = np.flatnonzero(side[:-1] * side[1:] < 0.0)
-    if idx.size == 0:
+    off = np.flatnonzero(side != 0.0)        # samples exactly on the line are skipped: a path through
+    flip = side[off[:-1]] * side[off[1:]] < 0.0  # one still crosses once, at that sample
+    i, j = off[:-1][flip], off[1:][flip]
+    if i.size == 0:
         return 0
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    f = side[idx] / (side[idx] - side[idx + 1])
-    px, py = x[idx] + f * (x[idx + 1] - x[idx]), y[idx] + f * (y[idx + 1] - y[idx])
+    adjacent = j == i + 1
+    f = np.where(adjacent, side[i] / (side[i] - side[j]), 1.0)
+    k = np.where(adjacent, j, i + 1)
+    px, py = x[i] + f * (x[k] - x[i]), y[i] + f * (y[k] - y[i])
     ab = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
     along = ((px - a[0]) * ab[0] + (py - a[1]) * ab[1]) / float(ab @ ab)
     return int(np.count_nonzero((along >= 0.0) & (along <= 1.0)))

@@ -258,6 +258,14 @@ def geodesic_offset(run: pd.DataFrame, a, b) -> np.ndarray:
     return np.arcsin(np.clip(X @ (n / nn), -1.0, 1.0))
 
 
+def _side_changes(side: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(i, j): consecutive samples off the line or great circle (side != 0) on opposite sides of it;
+    samples exactly on it in between are skipped, so a path through one still crosses once."""
+    off = np.flatnonzero(side != 0.0)
+    flip = side[off[:-1]] * side[off[1:]] < 0.0
+    return off[:-1][flip], off[1:][flip]
+
+
 def barrier_crossings(run: pd.DataFrame, a, b) -> int:
     """S^2: the number of steps x^k -> x^{k+1} that cross the shorter great-circle arc from a to b.
 
@@ -272,12 +280,14 @@ def barrier_crossings(run: pd.DataFrame, a, b) -> int:
     if np.linalg.norm(n) < 1e-12:
         raise ValueError("a and b must be distinct and not antipodal: they fix no arc")
     side = X @ n
-    idx = np.flatnonzero(side[:-1] * side[1:] < 0.0)
-    if idx.size == 0:
+    i, j = _side_changes(side)
+    if i.size == 0:
         return 0
-    # crossing point on the great circle, linearly interpolated and normalised
-    s0, s1 = side[idx], side[idx + 1]
-    p = X[idx] + (s0 / (s0 - s1))[:, None] * (X[idx + 1] - X[idx])
+    # crossing point on the great circle: interpolated between two samples on either side, or the
+    # sample lying exactly on it; normalised
+    s0, s1 = side[i], side[j]
+    adjacent = j == i + 1
+    p = np.where(adjacent[:, None], X[i] + (s0 / (s0 - s1))[:, None] * (X[j] - X[i]), X[i + 1])
     p /= np.linalg.norm(p, axis=1, keepdims=True)
     arc = float(S2.dist(a, b))
     on_arc = np.abs(S2.dist(p, a) + S2.dist(p, b) - arc) < 1e-9 + 1e-6 * arc
@@ -345,7 +355,7 @@ def metrics(run, setup, settings: dict) -> dict:
     out["turning_rate"] = float(np.abs(turning).sum()) / t_total
     out["turning_roughness"] = float(np.abs(np.diff(turning)).sum()) / t_total
     # Turning per unit length over the steps every run of the table has (the first common_steps).
-    n_common = int(settings["common_steps"])
+    n_common = min(int(settings["common_steps"]), len(run) - 1)   # a run shortened by an override
     length = float(np.sum(Sphere(2).dist(positions(run)[:n_common], positions(run)[1:n_common + 1])))
     out["turning_per_length_common"] = (float(np.abs(turning[:n_common]).sum()) / length
                                         if length > 0 else NAN)

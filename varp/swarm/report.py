@@ -52,10 +52,11 @@ def regime_grid(exp: dict, limits: dict, *, C_values=None, l_values=None, N=None
     l_values = exp["l"] if l_values is None else l_values
     cells = [(float(C), float(l)) for l in np.atleast_1d(l_values) for C in np.atleast_1d(C_values)]
     exp = dict(exp, steps=exp["steps"] if steps is None else steps)
+    stable = [h_stable(C, l) for C, l in cells]     # checks every l before any cell runs
     runs = run_threads(simulate, [experiment_job(exp, N=N, C=C, l=l) for C, l in cells], workers=workers)
     rows = []
-    for (C, l), run in zip(cells, runs):
-        rows.append(dict(C=C, l=l, C_l2=C * l * l, h_stable=h_stable(C, l), **summarise(run, limits)))
+    for (C, l), s, run in zip(cells, stable, runs):
+        rows.append(dict(C=C, l=l, C_l2=C * l * l, h_stable=s, **summarise(run, limits)))
     table = pd.DataFrame(rows)
     return (table, dict(zip(cells, runs))) if return_runs else table
 

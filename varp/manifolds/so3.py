@@ -1,0 +1,241 @@
+"""The rotation group SO(3) with its bi-invariant metric, as a manifold of the protocol (paper, section 4.1).
+
+A point is a rotation matrix R stored flattened row-major as a 9-vector (so `Source(tuple(R.ravel()))`
+and the trajectory table x1..x9, v1..v9 work unchanged); a tangent vector at R is R w^ (w^ the skew
+matrix of w in R^3), flattened too. With the metric <U, V>_R = 1/2 tr(U^T V), |R w^|_R = |w|, and
+
+    exp_R(V)    = R expm(R^T V),   expm(w^) = I + sinc(t) w^ + (1/2) sinc^2(t/2) w^ w^,  t = |w|  (Rodrigues)
+    log_R(Q)    = R log(R^T Q),    log(M) = t u^, t = atan2(|vee(skew M)|, (tr M - 1)/2), u its axis
+    d(R, Q)     = t, the rotation angle of R^T Q = |log_R(Q)|_R                              (eq 33)
+    P^{R->Q}(V) = R E (R^T V) E,   E = expm(A/2),  A = log(R^T Q)
+    project(R, Z) = R skew(R^T Z),  skew(M) = (M - M^T)/2.
+
+Near t = pi the axis u is read from the symmetric part of M (where the skew part vanishes); at t = pi
+(the cut locus) log and P are not unique and are refused.
+
+>>> G = SO3()
+>>> I = np.eye(3).ravel()
+>>> Q = G.exp(I, hat([0.0, 0.0, np.pi / 2]).ravel())           # a quarter turn about z
+>>> np.allclose(Q.reshape(3, 3), [[0, -1, 0], [1, 0, 0], [0, 0, 1]])
+True
+>>> round(float(G.dist(I, Q)), 12) == round(np.pi / 2, 12)
+True
+>>> np.allclose(vee(G.log(I, Q).reshape(3, 3)), [0.0, 0.0, np.pi / 2])
+True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._checks import finite_array, positive
+from .base import Manifold, _finite_points
+
+_I3 = np.eye(3)
+
+
+def hat(w) -> np.ndarray:
+    """The skew matrix w^ of w in R^3 (shape (..., 3) -> (..., 3, 3)), with w^ a = w x a."""
+    w = np.asarray(w, dtype=float)
+    z = np.zeros(w.shape[:-1])
+    w1, w2, w3 = w[..., 0], w[..., 1], w[..., 2]
+    return np.stack([np.stack([z, -w3, w2], -1), np.stack([w3, z, -w1], -1),
+                     np.stack([-w2, w1, z], -1)], -2)
+
+
+def vee(A) -> np.ndarray:
+    """The vector w of the skew part (A - A^T)/2 of A (shape (..., 3, 3) -> (..., 3)); vee(hat(w)) = w."""
+    A = np.asarray(A, dtype=float)
+    return 0.5 * np.stack([A[..., 2, 1] - A[..., 1, 2], A[..., 0, 2] - A[..., 2, 0],
+                           A[..., 1, 0] - A[..., 0, 1]], -1)
+
+
+def _mat(x):
+    return x.reshape(x.shape[:-1] + (3, 3))
+
+
+def _flat(M):
+    return M.reshape(M.shape[:-2] + (9,))
+
+
+def _T(M):
+    return np.swapaxes(M, -1, -2)
+
+
+def expm_so3(w) -> np.ndarray:
+    """Rodrigues' formula expm(w^) = I + sinc(t) w^ + (1/2) sinc^2(t/2) w^ w^, t = |w|, exact at t = 0."""
+    w = np.asarray(w, dtype=float)
+    t = np.sqrt((w * w).sum(axis=-1))[..., None, None]
+    K = hat(w)
+    return _I3 + np.sinc(t / np.pi) * K + (0.5 * np.sinc(t / (2.0 * np.pi)) ** 2) * (K @ K)
+
+
+def angle_axis(M):
+    """(t, w) of the rotation M: its angle t = atan2(sin, cos) in [0, pi] and w = log(M) as a vector.
+
+    sin t = |vee(M)|, cos t = (tr M - 1)/2. For cos t >= 0, w = (t / sin t) vee(M) (-> vee(M) as t -> 0);
+    for cos t < 0 the axis u comes from the symmetric part, u u^T = (sym M - cos t I)/(1 - cos t), its
+    sign from vee(M) = sin t u, so no division by the vanishing sin t near pi.
+    """
+    a = vee(M)
+    s = np.sqrt((a * a).sum(axis=-1))
+    c = 0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0)
+    t = np.arctan2(s, c)
+    w_near0 = np.where(s > 0.0, t / np.where(s > 0.0, s, 1.0), 1.0)[..., None] * a
+    B = (0.5 * (M + _T(M)) - c[..., None, None] * _I3) / np.maximum(1.0 - c, 1.0)[..., None, None]
+    diag = np.diagonal(B, axis1=-2, axis2=-1)
+    i = np.argmax(diag, axis=-1)[..., None]
+    col = np.take_along_axis(B, i[..., None, :], axis=-1)[..., 0]          # B[..., :, i] = u_i u
+    u = col / np.sqrt(np.maximum(np.take_along_axis(diag, i, axis=-1), 1e-300))
+    sign = np.where((u * a).sum(axis=-1) < 0.0, -1.0, 1.0)
+    w_nearpi = (sign * t)[..., None] * u
+    return t, np.where((c < 0.0)[..., None], w_nearpi, w_near0)
+
+
+class SO3(Manifold):
+    """SO(3) = {R in R^{3x3} : R^T R = I, det R = +1}, points flattened to 9-vectors (section 4.1).
+
+    Parameters
+    ----------
+    point_tol : float
+        A point is a rotation when max |R^T R - I| <= point_tol and |det R - 1| <= point_tol; a vector
+        V is tangent at R when the symmetric part of R^T V is below point_tol (relative to |V| > 1).
+    cut_tol : float
+        log and transport refuse a pair R, Q whose relative rotation R^T Q turns by more than
+        pi - cut_tol: at pi (the cut locus) the geodesic, hence log and P, is not unique.
+
+    >>> G = SO3()
+    >>> I = np.eye(3).ravel()
+    >>> V = hat([0.1, 0.2, 0.3]).ravel()
+    >>> np.allclose(G.transport(I, I, V), V), round(float(G.norm(I, V) ** 2), 12)
+    (True, 0.14)
+    """
+
+    dim = 3
+    ambient_dim = 9
+
+    def __init__(self, point_tol: float = 1e-9, cut_tol: float = 1e-9):
+        self.point_tol = positive("point_tol", point_tol)
+        self.cut_tol = positive("cut_tol", cut_tol)
+
+    def __repr__(self) -> str:
+        return "SO3()"
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, SO3)
+
+    def __hash__(self) -> int:
+        return hash("SO3")
+
+    # ---- checks --------------------------------------------------------------------------------
+    def _not_rotation(self, where: str, x) -> str | None:
+        """Why the flattened points x (..., 9) are not all rotations, or None."""
+        M = _mat(x)
+        orth = np.abs(_T(M) @ M - _I3).max(axis=(-2, -1))
+        det = np.linalg.det(M)
+        bad = (orth > self.point_tol) | (np.abs(det - 1.0) > self.point_tol)
+        if not bad.any():
+            return None
+        i = np.unravel_index(int(np.argmax(bad)), bad.shape) if bad.ndim else ()
+        xi = x[i].reshape(3, 3).tolist()
+        if orth[i] > self.point_tol:
+            return (f"{where} = {xi!r} is not a rotation: max |R^T R - I| = {float(orth[i]):.3g}, "
+                    f"more than {self.point_tol:g}")
+        return (f"{where} = {xi!r} is not a rotation: its determinant is {float(det[i]):.12g}, not +1 "
+                f"to within {self.point_tol:g}" + (" (a reflection)" if det[i] < 0.0 else ""))
+
+    def check_point(self, name: str, x) -> np.ndarray:
+        """`x` flattened to (..., 9) if it is a rotation (9-vectors or 3x3 matrices), else ValueError."""
+        x = finite_array(name, x)
+        if x.ndim >= 2 and x.shape[-2:] == (3, 3):
+            x = _flat(x)
+        if x.ndim == 0 or x.shape[-1] != 9:
+            raise ValueError(f"{name} must be a rotation matrix, 3x3 or flattened to 9 numbers, "
+                             f"got shape {x.shape}")
+        why = self._not_rotation(name, x)
+        if why:
+            raise ValueError(why)
+        return x
+
+    def _on(self, verb: str, name: str, x) -> np.ndarray:
+        x = _finite_points(self, verb, name, x)
+        why = self._not_rotation(f"{self!r}.{verb}: {name}", x)
+        if why:
+            raise ValueError(why)
+        return x
+
+    def _tangent_at(self, verb: str, name: str, x, v) -> np.ndarray:
+        """`v` as floats, if R^T V is skew at every point (its symmetric part <= point_tol max(1, |V|))."""
+        v = _finite_points(self, verb, name, v)
+        W = _T(_mat(x)) @ _mat(v)
+        off = np.abs(W + _T(W)).max(axis=(-2, -1)) * 0.5
+        ratio = off / np.maximum(1.0, np.sqrt(0.5 * (v * v).sum(axis=-1)))
+        if (ratio > self.point_tol).any():
+            i = np.unravel_index(int(np.argmax(ratio)), ratio.shape) if ratio.ndim else ()
+            vi = np.broadcast_to(v, ratio.shape + (9,))[i]
+            raise ValueError(f"{self!r}.{verb}: {name} = {vi.tolist()!r} is not tangent at x: R^T V has a "
+                             f"symmetric part of {float(off[i]):.3g}, more than {self.point_tol:g}")
+        return v
+
+    def _log_checked(self, verb: str, x, y):
+        """(t, w) of R^T Q, refusing the cut locus t > pi - cut_tol, naming the points."""
+        t, w = angle_axis(_T(_mat(x)) @ _mat(y))
+        near = np.pi - t
+        if (near < self.cut_tol).any():
+            i = np.unravel_index(int(np.argmin(near)), near.shape) if near.ndim else ()
+            shape = np.broadcast_shapes(np.shape(x), np.shape(y))
+            xi, yi = np.broadcast_to(x, shape)[i], np.broadcast_to(y, shape)[i]
+            raise ValueError(f"{self!r}.{verb} is undefined at the cut locus: x = {xi.tolist()!r} and "
+                             f"y = {yi.tolist()!r} differ by a rotation of {float(t[i])!r} rad, within "
+                             f"{self.cut_tol:g} of pi, so the geodesic joining them is not unique")
+        return t, w
+
+    # ---- the metric ------------------------------------------------------------------------------
+    def inner(self, x, u, v):
+        """<U, V>_R = 1/2 tr(U^T V), half the dot product of the flattened vectors (bi-invariant)."""
+        return 0.5 * (np.asarray(u, dtype=float) * np.asarray(v, dtype=float)).sum(axis=-1)
+
+    def norm(self, x, v):
+        """|V|_R = sqrt(1/2 tr(V^T V)) = |w| for V = R w^."""
+        return np.sqrt(self.inner(x, v, v))
+
+    # ---- the verbs of section 4.1 ---------------------------------------------------------------
+    def exp(self, x, v):
+        """exp_R(V) = R expm(R^T V), by Rodrigues' formula with sinc forms (exact at V = 0)."""
+        x = self._on("exp", "x", x)
+        v = self._tangent_at("exp", "v", x, v)
+        R = _mat(x)
+        return _flat(R @ expm_so3(vee(_T(R) @ _mat(v))))
+
+    def log(self, x, y):
+        """log_R(Q) = R log(R^T Q), |log_R(Q)|_R = d(R, Q) (eq 33); refused at the cut locus (angle pi)."""
+        x = self._on("log", "x", x)
+        y = self._on("log", "y", y)
+        _, w = self._log_checked("log", x, y)
+        return _flat(_mat(x) @ hat(w))
+
+    def dist(self, x, y):
+        """d(R, Q) = angle of R^T Q = atan2(|vee(R^T Q)|, (tr(R^T Q) - 1)/2) in [0, pi] (eq 33)."""
+        x = self._on("dist", "x", x)
+        y = self._on("dist", "y", y)
+        return angle_axis(_T(_mat(x)) @ _mat(y))[0]
+
+    def transport(self, x, y, v):
+        """P^{R->Q}(V) = R E (R^T V) E, E = expm(A/2), A = log(R^T Q): the Levi-Civita transport of the
+        bi-invariant metric along the geodesic R expm(s A), s in [0, 1]; refused at the cut locus."""
+        x = self._on("transport", "x", x)
+        y = self._on("transport", "y", y)
+        v = self._tangent_at("transport", "v", x, v)
+        _, w = self._log_checked("transport", x, y)
+        R = _mat(x)
+        E = expm_so3(0.5 * w)
+        W = hat(vee(_T(R) @ _mat(v)))       # R^T V, its rounding off the skew matrices dropped
+        return _flat(R @ E @ W @ E)
+
+    def project(self, x, w):
+        """R skew(R^T Z), skew(M) = (M - M^T)/2: the orthogonal projection of Z onto T_R SO(3)."""
+        x = self._on("project", "x", x)
+        w = _finite_points(self, "project", "w", w)
+        R = _mat(x)
+        W = _T(R) @ _mat(w)
+        return _flat(R @ (0.5 * (W - _T(W))))
