@@ -73,7 +73,7 @@ MAPS_SRC := $(STUDY_SRC) data/maps.csv
 MAPS_NB := notebooks/06_maps.ipynb
 MAPS_FIGS := $(addprefix figures/maps_,basin_fig08.png basin_fig09.png sphere_alpha_Ca.png)
 # Notebook 07 (the support study) also writes its two tables into data/.
-SUPPORT_SRC := $(NUMERICS_SRC) data/unstated_priors.csv
+SUPPORT_SRC := $(NUMERICS_SRC) data/unstated_priors.csv $(wildcard varp/fleets/*.py)   # support.py imports the fleets
 SUPPORT_NB := notebooks/07_unstated_parameters.ipynb
 SUPPORT_FIGS := figures/support_unstated.png figures/support_perturbed.png
 SUPPORT_DATA := data/claim_support.csv data/claim_robustness.csv

@@ -48,7 +48,7 @@ def test_batch_final_state_and_summaries_match_simulate_and_metrics(exp):
     assert np.allclose(full[STATE].to_numpy(float), run.iloc[-1][STATE].to_numpy(float), rtol=0, atol=1e-9)
     assert full["t_end"] == pytest.approx(setup.t_final)
     assert full["min_target_distance"] == pytest.approx(m["min_target_distance"], abs=1e-12)
-    assert full["min_obstacle_distance"] == pytest.approx(m["min_obstacle_clearance"], abs=1e-12)
+    assert full["min_obstacle_distance"] == pytest.approx(m["closest_obstacle"], abs=1e-12)
     assert full["peak_thrust"] == pytest.approx(m["peak_thrust"], abs=1e-12)
     early = kc.batch(setup, **RADII, **LOCAL).iloc[0]
     assert early["outcome"] == "reached"

@@ -276,7 +276,7 @@ def test_arrival_turns_and_orbit_of_the_synthetic_run(fig02):
     chord = 2 * R_ORBIT * math.sin(math.pi / PER_TURN)
     assert m["path_length"] == pytest.approx(D - R_ORBIT + PER_TURN * TURNS * chord, rel=1e-12)
     # the orbit passes the line start -> target at right angles to it, R_ORBIT off on either side
-    assert m["max_lateral_deviation"] == pytest.approx(R_ORBIT, rel=1e-12)
+    assert m["max_path_offset"] == pytest.approx(R_ORBIT, rel=1e-12)
 
 
 def test_settle_time_skips_the_start_of_the_orbit(fig02):
@@ -359,7 +359,7 @@ def test_bend_and_heading_metrics(fig02):
     turning = 4 * math.radians(SWING_DEG) - eps + (math.pi / 2 - eps) + TWO_PI * TURNS
     assert m["turning_per_metre"] == pytest.approx(turning / m["path_length"], rel=1e-12)
     assert m["wrap_drops_before_arrival"] == 0.0 and m["wrap_rises_before_arrival"] == 0.0
-    assert math.isnan(m["min_obstacle_clearance"]) and math.isnan(m["ends_on_start_side"])
+    assert math.isnan(m["closest_obstacle"]) and math.isnan(m["ends_on_start_side"])
 
 
 def heading_run(theta0, turns, rows=3001, r=3.0):
@@ -420,7 +420,7 @@ def test_obstacle_metrics_of_a_row_and_of_one_obstacle(fig02):
     setup = replace(fig02, obstacles=row)
     m = km.metrics(run, setup, KELLY_SETTINGS)
     # the way in along y = x passes (3, 3), 3 sqrt 2 from either obstacle
-    assert m["min_obstacle_clearance"] == pytest.approx(3 * math.sqrt(2), rel=1e-6)
+    assert m["closest_obstacle"] == pytest.approx(3 * math.sqrt(2), rel=1e-6)
     assert m["ends_on_start_side"] == 0.0           # from below the line x + y = 6 to round (12, 12)
     back = run.copy()
     back.loc[back.index[-1], ["x", "y"]] = (1.0, 2.0)
@@ -459,7 +459,7 @@ def test_ratios_to_alpha_path_offset_and_turning_over_the_common_window(fig02):
     m = km.metrics(run, fig02, dict(KELLY_SETTINGS, final_window=PER_TURN * H, common_window=10.0))
     assert m["fan_mismatch_over_alpha"] == pytest.approx(BUMP["A"] / fig02.alpha, rel=1e-14)
     assert m["thrust_spread_final_over_alpha"] == pytest.approx(2 * WOBBLE / fig02.alpha, rel=1e-12)
-    assert m["max_path_offset"] == m["max_lateral_deviation"] == pytest.approx(R_ORBIT, rel=1e-12)
+    assert m["max_path_offset"] == pytest.approx(R_ORBIT, rel=1e-12)
     # the first 10 s (rows 0..1000): half the way in, and the heading's swing up to +20 deg and back
     D = math.dist(fig02.start, fig02.target.position)
     assert m["turning_per_length_common"] == pytest.approx(2 * math.radians(SWING_DEG) / ((D - R_ORBIT) / 2),
@@ -543,7 +543,7 @@ def test_which_side_of_a_wall_the_run_ends_on_and_how_often_it_crosses():
     assert m["ends_on_start_side"] == 0.0            # it ends at x = 8.25, right of the wall
     assert m["barrier_crossings"] == 3.0
     clear = [math.hypot(0.25, 3.0), math.hypot(0.25, 1.5)]   # from (6 -+ 0.25, 3) and (6 -+ 0.25, 4.5)
-    assert m["closest_obstacle"] == m["min_obstacle_clearance"] == pytest.approx(min(clear), rel=1e-12)
+    assert m["closest_obstacle"] == pytest.approx(min(clear), rel=1e-12)
     assert m["closest_obstacle_over_lr"] == pytest.approx(min(clear[0] / 0.4, clear[1] / 0.3), rel=1e-12)
     run.loc[run.index[-1], "x"] = 4.0
     assert km.metrics(run, setup, KELLY_SETTINGS)["ends_on_start_side"] == 1.0
@@ -892,7 +892,7 @@ def test_sphere_metrics_of_an_approach_and_an_orbit():
     assert m["coverage"] == pytest.approx(6 / 648)
     assert m["max_offset_before_arrival_deg"] == pytest.approx(0.0, abs=1e-12)
     assert m["max_path_offset"] == pytest.approx(math.degrees(RHO), rel=1e-12)
-    assert m["winding_after_arrival"] == m["turns_after_arrival"] == pytest.approx(S2_TURNS, abs=1e-9)
+    assert m["turns_after_arrival"] == pytest.approx(S2_TURNS, abs=1e-9)
     assert m["turn_rate_after_arrival"] == pytest.approx(S2_TURNS / ((last - arrival) * setup.h), rel=1e-9)
     half = last // 2
     assert m["winding_second_half"] == pytest.approx(S2_TURNS * (last - half) / (S2_PER_TURN * S2_TURNS), abs=1e-9)
@@ -918,7 +918,7 @@ def test_sphere_metrics_that_never_arrive():
     run = as_run(latlon_to_point(np.zeros_like(lon), lon), east)
     m = sm.metrics(run, setup, SPHERE_SETTINGS)
     assert math.isnan(m["arrival_step"]) and m["captured"] == 0.0 and math.isnan(m["orbit_radius"])
-    assert math.isnan(m["winding_after_arrival"]) and math.isnan(m["turn_rate_after_arrival"])
+    assert math.isnan(m["turns_after_arrival"]) and math.isnan(m["turn_rate_after_arrival"])
     assert math.isnan(m["turns_after_arrival"])
     assert m["visits"] == 0.0 and m["fraction_near"] == 0.0
     assert m["max_offset_before_arrival_deg"] == pytest.approx(0.0, abs=1e-12)
@@ -948,8 +948,8 @@ def test_sphere_metrics_of_five_rows():
     assert m["max_offset_before_arrival_over_lr"] == pytest.approx(math.radians(3.0) / 0.1, rel=1e-12)
     assert m["offset_until_near_obstacle_deg"] == pytest.approx(1.0, rel=1e-12)
     # the winding after arrival is the turn from the direction q -> row 3 to q -> row 4 only
-    assert m["winding_after_arrival"] == pytest.approx(abs(sm.winding(run.iloc[3:], q)), abs=1e-15)
-    assert m["winding_after_arrival"] != pytest.approx(abs(sm.winding(run, q)), abs=1e-3)
+    assert m["turns_after_arrival"] == pytest.approx(abs(sm.winding(run.iloc[3:], q)), abs=1e-15)
+    assert m["turns_after_arrival"] != pytest.approx(abs(sm.winding(run, q)), abs=1e-3)
     assert math.isnan(m["barrier_crossings"])            # two obstacles are no barrier
     # never near the first obstacle: the offset over the whole run
     far = replace(base, obstacles=obstacles[::-1])

@@ -143,7 +143,7 @@ def test_the_metrics_of_a_moved_and_of_a_mirrored_run():
     mirrored = as_setup(moved_scene(SCENE, F, np.zeros(2), lambda th: 0.6 - th), 150.0)
     m2 = km.metrics(kc.trajectory(mirrored), mirrored, settings)
     assert 0.0 < m0["arrival_time"] < 150.0
-    for k in ("min_target_distance", "min_obstacle_clearance", "path_length", "max_lateral_deviation",
+    for k in ("min_target_distance", "closest_obstacle", "path_length", "max_path_offset",
               "steering_effort_before_arrival", "peak_steering", "mean_thrust", "arrival_time",
               "turns_after_arrival", "orbit_radius"):
         assert m1[k] == pytest.approx(m0[k], rel=1e-8), k

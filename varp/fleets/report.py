@@ -17,10 +17,10 @@ from .. import claims as C
 from .._checks import whole_number
 from ..io import save_figure
 from ..paths import DATA
-from ..studies.support import draw_values, read_priors, typical
+from ..studies.support import support
 from .figures import fleet_figure, sphere_fleet_figure
 from .metrics import metrics, sphere_metrics
-from .setups import FLEET_TABLE, fleet_rows, fleet_setup, formation_overrides, sphere_fleet_setup
+from .setups import FLEET_TABLE, fleet_rows, fleet_setup, sphere_fleet_setup
 
 FLEET_CLAIMS = DATA / "fleet_claims.csv"
 SPHERE_FLEET_CLAIMS = DATA / "sphere_fleet_claims.csv"
@@ -39,28 +39,6 @@ def show_sphere_fleet(experiment: str = "sphere_fleet", figures_dir=None):
     print(C.report(table))
     C.check(table)
     return fig
-
-
-def sphere_fleet_support(draws: int, experiment: str = "sphere_fleet", seed: int = 0) -> pd.DataFrame:
-    """The S^2 fleet's claims re-judged in `draws` draws of its spacing, aim and friction
-    (data/unstated_priors.csv, model sphere_fleet)."""
-    draws = whole_number("support_draws", draws, 1)
-    priors = read_priors("sphere_fleet")
-    claims = C.claims_for(C.read_claims(SPHERE_FLEET_CLAIMS, "sphere_fleet"), experiment)
-    row = sphere_fleet_setup(experiment).row
-    held = {}
-    for k in range(draws):
-        v = draw_values(priors, seed + k)
-        mid = sum(row["starts_lat"]) / len(row["starts_lat"])
-        over = {"starts_lat": " ".join(repr(mid + v["start_spacing"] * (a - mid)) for a in row["starts_lat"]),
-                "aim_deg": " ".join(repr(a + v["aim_offset_deg"]) for a in row["aim_deg"]), "mu": v["mu"]}
-        setup = sphere_fleet_setup(experiment, over)
-        for r in C.evaluate(claims, {experiment: sphere_metrics(setup.simulate(), setup)}).itertuples():
-            held.setdefault((r.experiment, r.claim), []).append(r.verdict == "holds")
-    out = C.support_table(held)
-    out.insert(2, "verdict", [c["expected"] for c in claims])
-    out["typical"] = [typical(v, f) for v, f in zip(out["verdict"], out["holds_fraction"])]
-    return out
 
 
 class FleetReport(C.ClaimsReport):
@@ -104,24 +82,8 @@ class FleetReport(C.ClaimsReport):
                          "largest thrust (N)": round(m["max_thrust"], 2), "smallest (N)": round(m["min_thrust"], 2)})
         return pd.DataFrame(rows)
 
-    def support(self, draws: int, seed: int = 0) -> pd.DataFrame:
+    def support(self, draws: int, seed: int = 0, workers: int = 2) -> pd.DataFrame:
         """Every claim of the selected fleets re-judged in `draws` draws of the formation (spacing,
-        orientation, headings: data/unstated_priors.csv, model fleet), shared by the fleets of a draw."""
-        draws = whole_number("support_draws", draws, 1)
-        priors = read_priors("fleet")
-        needed = sorted(set(self.selected) | C.references([c for c in self.claims if c["experiment"] in self.selected]))
-        held = {}
-        for k in range(draws):
-            values = draw_values(priors, seed + k)
-            found = {}
-            for e in needed:
-                setup = fleet_setup(e, formation_overrides(self.rows[e], values), rows=self.rows)
-                found[e] = metrics(setup.simulate(), setup, self.settings)
-            mine = [c for c in self.claims if c["experiment"] in self.selected]
-            for r in C.evaluate(mine, found).itertuples():
-                held.setdefault((r.experiment, r.claim), []).append(r.verdict == "holds")
-        out = C.support_table(held)
-        recorded = {(c["experiment"], c["claim"]): c["expected"] for c in self.claims}
-        out.insert(2, "verdict", [recorded[(e, c)] for e, c in zip(out["experiment"], out["claim"])])
-        out["typical"] = [typical(v, f) for v, f in zip(out["verdict"], out["holds_fraction"])]
-        return out
+        orientation, headings: data/unstated_priors.csv, model fleet), by `varp.studies.support`."""
+        out = support("fleet", whole_number("support_draws", draws, 1), seed=seed, workers=workers, progress=False)
+        return out[out["experiment"].isin(self.selected)].reset_index(drop=True)

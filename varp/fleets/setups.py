@@ -172,10 +172,16 @@ class SphereFleetSetup:
                                     lr_pair=r["lr_pair"])
 
 
-def sphere_fleet_setup(experiment: str, overrides: dict | None = None, path=SPHERE_FLEET_TABLE) -> SphereFleetSetup:
+def sphere_fleet_rows(path=SPHERE_FLEET_TABLE) -> dict:
+    """Every row of the S^2 fleet table, checked."""
+    return read_table(path, SPHERE_FLEET_SCHEMA, descriptive=("label",))
+
+
+def sphere_fleet_setup(experiment: str, overrides: dict | None = None, path=SPHERE_FLEET_TABLE,
+                       rows: dict | None = None) -> SphereFleetSetup:
     """Build a row of data/sphere_fleet_experiments.csv: starts in degrees, each v0 aimed `aim_deg`
     off the direction of the target (as notebook 04's set-ups)."""
-    row = pick(read_table(path, SPHERE_FLEET_SCHEMA, descriptive=("label",)), experiment, path)
+    row = pick(sphere_fleet_rows(path) if rows is None else rows, experiment, path)
     row, _ = with_overrides(row, SPHERE_FLEET_SCHEMA, overrides or {}, experiment)
     n = len(row["starts_lat"])
     if len(row["starts_lon"]) != n or len(row["aim_deg"]) != n:
@@ -191,3 +197,13 @@ def sphere_fleet_setup(experiment: str, overrides: dict | None = None, path=SPHE
                             Ca_pair=row["Ca_pair"], la_pair=row["la_pair"], Cr_pair=row["Cr_pair"],
                             lr_pair=row["lr_pair"])
     return setup
+
+
+def spacing_overrides(row: dict, values: dict) -> dict:
+    """Overrides that redraw an S^2 fleet's unstated values (data/unstated_priors.csv, model
+    sphere_fleet): the agents' spacing along their start meridian about its middle times
+    start_spacing, every aim turned by aim_offset_deg, and mu."""
+    lats = row["starts_lat"]
+    mid = sum(lats) / len(lats)
+    return {"starts_lat": tuple(mid + values["start_spacing"] * (a - mid) for a in lats),
+            "aim_deg": tuple(a + values["aim_offset_deg"] for a in row["aim_deg"]), "mu": values["mu"]}

@@ -264,6 +264,11 @@ def robot_array(robot) -> np.ndarray:
     return np.array([robot.m, robot.mu, robot.J, robot.psi, robot.r_f])
 
 
+def source_row(source) -> tuple:
+    """A Source as a row of a compiled loop's source table: (q_x, q_y, k_a, l_a, k_r, l_r)."""
+    return (source.position[0], source.position[1], *slope_columns(source.Ca, source.la, source.Cr, source.lr))
+
+
 def _kelly_chunk(state0, alpha, src, robot, h, steps, rk4, arrival_radius, collision_radius,
                  stop_reached, stop_collided):
     out = np.empty((state0.shape[0], len(_SUMMARY)))
@@ -290,9 +295,8 @@ def _kelly_arrays(setup, vary: dict, n: int):
     src[:, 0, 1] = B.column(vary, "target_y", T.position[1], n)
     src[:, 0, 2], src[:, 0, 3], src[:, 0, 4], src[:, 0, 5] = B.target_terms(vary, T, n, where)
     for j, o in enumerate(setup.obstacles, start=1):
-        src[:, j] = (o.position[0], o.position[1], *slope_columns(o.Ca, o.la, o.Cr, o.lr))
-    robot = np.array([setup.robot.m, setup.robot.mu, setup.robot.J, setup.robot.psi, setup.robot.r_f])
-    return np.ascontiguousarray(state0), np.ascontiguousarray(alpha), src, robot
+        src[:, j] = source_row(o)
+    return np.ascontiguousarray(state0), np.ascontiguousarray(alpha), src, robot_array(setup.robot)
 
 
 def batch(setup, vary: dict | None = None, *, arrival_radius: float, collision_radius: float,

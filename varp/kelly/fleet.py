@@ -141,10 +141,9 @@ def simulate(sources, starts, theta0, alpha: float, t_final: float, h: float = 0
     state0 = np.column_stack([c["starts"], c["u0"], c["v0"], c["theta0"], c["omega0"]])
     out = np.empty((steps + 1, n, len(FLEET_COLUMNS)))
     if compiled_loop:
-        src = np.array([[(s.position[0], s.position[1], *slope_columns(s.Ca, s.la, s.Cr, s.lr))
-                         for s in c["sources"] + own] for own in c["own"]]).reshape(n, -1, 6)
+        src = np.array([[compiled.source_row(s) for s in c["sources"] + own] for own in c["own"]]).reshape(n, -1, 6)
         p = c["pair"]
-        pair = np.array(slope_columns(p.Ca, p.la, p.Cr, p.lr) if c["active"] else (0.0, 1.0, 0.0, 1.0))
+        pair = np.array(slope_columns(p.Ca, p.la, p.Cr, p.lr))   # a zero magnitude pads to (0, 1): no term
         failed = compiled.fleet_record(np.ascontiguousarray(state0), alpha, src, pair,
                                        compiled.robot_array(robot), h, steps, out)
         if failed >= 0:

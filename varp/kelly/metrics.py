@@ -104,6 +104,28 @@ def reversal_share(a) -> float:
     return float(np.count_nonzero(s[1:] != s[:-1]) / (d.size - 1))
 
 
+def crossing_points(points, side) -> np.ndarray:
+    """Where a sampled path crosses a line (or a great circle, a plane through the origin), given
+    each sample's signed side of it: shape (crossings, k).
+
+    Two consecutive samples off it on opposite sides cross at the linear interpolation between them.
+    Samples exactly on it are skipped, so a path through one crosses once, at that sample; a path
+    that only touches it, or ends on it, does not cross. `varp.mvarp.metrics.barrier_crossings`
+    uses it on S^2 too.
+
+    >>> crossing_points([[0.0, -1.0], [0.0, 3.0], [1.0, 0.0], [2.0, -1.0]], [-1.0, 3.0, 0.0, -1.0]).tolist()
+    [[0.0, 0.0], [1.0, 0.0]]
+    """
+    points = np.asarray(points, dtype=float)
+    side = np.asarray(side, dtype=float)
+    off = np.flatnonzero(side != 0.0)
+    flip = side[off[:-1]] * side[off[1:]] < 0.0
+    i, j = off[:-1][flip], off[1:][flip]
+    adjacent = (j == i + 1)[:, None]
+    f = (side[i] / (side[i] - side[j]))[:, None]
+    return np.where(adjacent, points[i] + f * (points[j] - points[i]), points[i + 1])
+
+
 def segment_crossings(x, y, a, b) -> int:
     """How many steps of the path (x, y) cross the segment from a to b (a wall or a barrier's line).
 
@@ -112,19 +134,9 @@ def segment_crossings(x, y, a, b) -> int:
     >>> segment_crossings([5.0, 5.0], [-1.0, 1.0], (-1.0, 0.0), (1.0, 0.0))
     0
     """
-    side = lateral_deviation(x, y, a, b)
-    off = np.flatnonzero(side != 0.0)        # samples exactly on the line are skipped: a path through
-    flip = side[off[:-1]] * side[off[1:]] < 0.0  # one still crosses once, at that sample
-    i, j = off[:-1][flip], off[1:][flip]
-    if i.size == 0:
-        return 0
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    adjacent = j == i + 1
-    f = np.where(adjacent, side[i] / (side[i] - side[j]), 1.0)
-    k = np.where(adjacent, j, i + 1)
-    px, py = x[i] + f * (x[k] - x[i]), y[i] + f * (y[k] - y[i])
+    P = crossing_points(np.column_stack([x, y]), lateral_deviation(x, y, a, b))
     ab = np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
-    along = ((px - a[0]) * ab[0] + (py - a[1]) * ab[1]) / float(ab @ ab)
+    along = ((P[:, 0] - a[0]) * ab[0] + (P[:, 1] - a[1]) * ab[1]) / float(ab @ ab)
     return int(np.count_nonzero((along >= 0.0) & (along <= 1.0)))
 
 
@@ -230,8 +242,7 @@ def metrics(run, setup, settings: dict) -> dict:
     length = path_length(x, y)
     out["path_length"] = length
     out["turning_per_metre"] = total_turning(theta) / length if length > 0 else NAN
-    out["max_lateral_deviation"] = float(np.max(np.abs(lateral_deviation(x, y, setup.start, q))))
-    out["max_path_offset"] = out["max_lateral_deviation"]
+    out["max_path_offset"] = float(np.max(np.abs(lateral_deviation(x, y, setup.start, q))))
     # Turning per metre over the window every run of the table has (the first common_window s).
     common = slice(0, min(len(t), int(round(settings["common_window"] / h)) + 1))
     length_common = path_length(x[common], y[common])
@@ -260,7 +271,6 @@ def metrics(run, setup, settings: dict) -> dict:
     out["bulge_area"] = float(np.count_nonzero(bulge > settings["bulge_level"]) * cell)
     if setup.obstacles:
         clear = [float(distance_to(x, y, o.position).min()) for o in setup.obstacles]
-        out["min_obstacle_clearance"] = min(clear)
         out["closest_obstacle"] = min(clear)
         out["closest_obstacle_over_lr"] = min(c / o.lr for c, o in zip(clear, setup.obstacles))
         first, last = setup.obstacles[0].position, setup.obstacles[-1].position
@@ -273,7 +283,7 @@ def metrics(run, setup, settings: dict) -> dict:
             out["ends_on_start_side"] = NAN
             out["barrier_crossings"] = NAN
     else:
-        for k in ("min_obstacle_clearance", "closest_obstacle", "closest_obstacle_over_lr",
+        for k in ("closest_obstacle", "closest_obstacle_over_lr",
                   "ends_on_start_side", "barrier_crossings"):
             out[k] = NAN
     return out

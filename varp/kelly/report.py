@@ -105,11 +105,11 @@ def placement_robustness(report: KellyReport, experiments, perturbations) -> pd.
         mine = claims_for(report.claims, exp)
         P = np.array([o.position for o in setup.obstacles])
         centre = P.mean(axis=0)
+        found = {e: report.metrics(e) for e in references(mine)}   # the references keep the table's runs
         for scale, dx, dy in perturbations:
             Q = centre + (P - centre) * scale + np.array([dx, dy])
             moved = replace(setup, obstacles=tuple(replace(o, position=(float(q[0]), float(q[1])))
                                                    for o, q in zip(setup.obstacles, Q)))
-            found = {e: report.metrics(e) for e in references(mine)}
             found[exp] = metrics(trajectory(moved), moved, report.settings)
             for r in evaluate(mine, found).itertuples():
                 held.setdefault((exp, r.claim), []).append(r.verdict == "holds")

@@ -37,6 +37,7 @@ import math
 import numpy as np
 import pandas as pd
 
+from ..kelly.metrics import crossing_points
 from ..manifolds import Manifold, Sphere, latlon_to_point, quarter_turn
 
 
@@ -258,14 +259,6 @@ def geodesic_offset(run: pd.DataFrame, a, b) -> np.ndarray:
     return np.arcsin(np.clip(X @ (n / nn), -1.0, 1.0))
 
 
-def _side_changes(side: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(i, j): consecutive samples off the line or great circle (side != 0) on opposite sides of it;
-    samples exactly on it in between are skipped, so a path through one still crosses once."""
-    off = np.flatnonzero(side != 0.0)
-    flip = side[off[:-1]] * side[off[1:]] < 0.0
-    return off[:-1][flip], off[1:][flip]
-
-
 def barrier_crossings(run: pd.DataFrame, a, b) -> int:
     """S^2: the number of steps x^k -> x^{k+1} that cross the shorter great-circle arc from a to b.
 
@@ -279,15 +272,9 @@ def barrier_crossings(run: pd.DataFrame, a, b) -> int:
     n = np.cross(a, b)
     if np.linalg.norm(n) < 1e-12:
         raise ValueError("a and b must be distinct and not antipodal: they fix no arc")
-    side = X @ n
-    i, j = _side_changes(side)
-    if i.size == 0:
+    p = crossing_points(X, X @ n)     # where it crosses the great circle, back on the sphere
+    if len(p) == 0:
         return 0
-    # crossing point on the great circle: interpolated between two samples on either side, or the
-    # sample lying exactly on it; normalised
-    s0, s1 = side[i], side[j]
-    adjacent = j == i + 1
-    p = np.where(adjacent[:, None], X[i] + (s0 / (s0 - s1))[:, None] * (X[j] - X[i]), X[i + 1])
     p /= np.linalg.norm(p, axis=1, keepdims=True)
     arc = float(S2.dist(a, b))
     on_arc = np.abs(S2.dist(p, a) + S2.dist(p, b) - arc) < 1e-9 + 1e-6 * arc
@@ -342,11 +329,9 @@ def metrics(run, setup, settings: dict) -> dict:
     out["max_path_offset"] = float(offset.max())
     if arr is not None:
         w = abs(winding(run, q, start=arr))
-        out["winding_after_arrival"] = w
         out["turns_after_arrival"] = w
         out["turn_rate_after_arrival"] = w / max((last - arr) * h, h)
     else:
-        out["winding_after_arrival"] = NAN
         out["turns_after_arrival"] = NAN
         out["turn_rate_after_arrival"] = NAN
     out["winding_second_half"] = abs(winding(run, q, start=half))

@@ -1,7 +1,8 @@
 """How much a verdict says about the paper: every Kelly and S^2 claim re-judged across what the paper
 leaves unstated (the support study), and across small changes of what it states (the ±5 % study).
 
-A verdict at our chosen geometry may say as much about our choice as about the paper. The support
+The same engine re-judges the fleets of notebook 08 over their formations (models fleet and
+sphere_fleet). A verdict at our chosen geometry may say as much about our choice as about the paper. The support
 study draws every unstated value (start, heading, target and obstacle placement, initial velocity,
 and on S^2 the friction mu) from the ranges of `data/unstated_priors.csv`, once per draw for the whole
 table, so that comparative claims compare runs of one scene; it runs every experiment of the table
@@ -34,6 +35,8 @@ import pandas as pd
 from .. import claims as C
 from .._checks import choice, folder, positive_int, whole_number
 from ..batch import map_tasks
+from ..fleets import metrics as fleet_metrics
+from ..fleets import setups as fleet_setups
 from ..io import atomic_path
 from ..kelly import compiled as kelly_compiled
 from ..kelly import setups as kelly_setups
@@ -107,21 +110,34 @@ def _scaled(row: dict, factors: dict) -> dict:
 
 @lru_cache(maxsize=None)
 def _table(model: str):
-    """What every draw of a model shares: rows, claims, settings and how to build and run a set-up."""
+    """What every draw of a model's table shares: its rows and claims, the experiments a draw runs,
+    how to build a set-up with overrides, how to redraw a row's unstated values, how to run a set-up
+    and how to measure a run."""
     if model == "kelly":
         rows, build, scene = kelly_setups.kelly_rows(), kelly_setups.kelly_setup, kelly_setups.scene_overrides
-        trajectory, metrics = kelly_compiled.trajectory, kelly_metrics
-    else:
+        settings = read_settings(SETTINGS, "kelly")
+        run, measure = kelly_compiled.trajectory, lambda r, s: kelly_metrics(r, s, settings)
+    elif model == "sphere":
         rows, build, scene = sphere_setups.sphere_rows(), sphere_setups.sphere_setup, sphere_setups.scene_overrides
-        trajectory, metrics = sphere_compiled.trajectory, sphere_metrics
+        settings = read_settings(SETTINGS, "sphere")
+        run, measure = sphere_compiled.trajectory, lambda r, s: sphere_metrics(r, s, settings)
+    elif model == "fleet":
+        rows, build = fleet_setups.fleet_rows(), fleet_setups.fleet_setup
+        scene = lambda row, values, e: fleet_setups.formation_overrides(row, values)   # noqa: E731
+        settings = read_settings(SETTINGS, "kelly")
+        run, measure = (lambda s: s.simulate()), (lambda r, s: fleet_metrics.metrics(r, s, settings))
+    else:
+        rows, build = fleet_setups.sphere_fleet_rows(), fleet_setups.sphere_fleet_setup
+        scene = lambda row, values, e: fleet_setups.spacing_overrides(row, values)   # noqa: E731
+        run, measure = (lambda s: s.simulate()), fleet_metrics.sphere_metrics
     claims = C.read_claims(DATA / f"{model}_claims.csv", model)
     needed = list(dict.fromkeys([c["experiment"] for c in claims] + sorted(C.references(claims))))
-    return rows, claims, needed, build, scene, trajectory, metrics, read_settings(SETTINGS, model)
+    return rows, claims, needed, build, scene, run, measure
 
 
 def judge_draw(model: str, mode: str, seed: int, spread: float = 0.05) -> list[str]:
     """Every claim of `model`'s table judged in draw `seed`: one verdict each, in the table's order."""
-    rows, claims, needed, build, scene, trajectory, metrics, settings = _table(model)
+    rows, claims, needed, build, scene, run, measure = _table(model)
     if mode == "unstated":
         priors = read_priors(model)
         values = draw_values(priors, seed)
@@ -133,7 +149,7 @@ def judge_draw(model: str, mode: str, seed: int, spread: float = 0.05) -> list[s
     found = {}
     for e in needed:
         setup = build(e, overrides[e], rows=rows)
-        found[e] = metrics(trajectory(setup), setup, settings)
+        found[e] = measure(run(setup), setup)
     return C.evaluate(claims, found)["verdict"].tolist()
 
 
@@ -143,10 +159,13 @@ def support(model: str, draws: int, *, mode: str = "unstated", seed: int = 0, sp
     Wilson 95 % interval, and the verdict at our geometry (`verdict`, the table's recorded one).
 
     mode "unstated" draws the values of `data/unstated_priors.csv`; "perturbed" scales the stated
-    magnitudes (`STATED`) by independent factors in [1 - spread, 1 + spread].
+    magnitudes (`STATED`, the paper's two tables only) by independent factors in [1 - spread, 1 + spread].
     """
-    model = choice("model", model, MODELS)
+    model = choice("model", model, PRIOR_MODELS)
     mode = choice("mode", mode, MODES)
+    if mode == "perturbed" and model not in STATED:
+        raise ValueError(f"mode 'perturbed' scales the paper's stated values: model must be one of "
+                         f"{tuple(STATED)}, got {model!r}")
     draws = whole_number("draws", draws, 1)
     seed = whole_number("seed", seed, 0)
     if not 0.0 < float(spread) < 1.0:
