@@ -53,7 +53,8 @@ CORE_SRC := $(wildcard varp/*.py) data/metric_settings.csv data/claim_kinds.csv
 KELLY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py) data/kelly_claims.csv
 KELLY_NB := notebooks/03_kelly_experiments.ipynb
 KELLY_IDS := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {print $$1}' data/kelly_experiments.csv)
-KELLY_FIGS := $(KELLY_IDS:%=figures/%.png)
+# Each of the paper's figures (Figs 2-14 here, 15-20 below) is a PNG and a vector PDF for print.
+KELLY_FIGS := $(KELLY_IDS:%=figures/%.png) $(KELLY_IDS:%=figures/%.pdf)
 
 # The swarm notebook makes all its figures in one run (its rows are one study, not one figure each):
 # the committed notebook runs CI-sized scans and a 12 x 12 diagram, `make figures` the full size.
@@ -67,7 +68,7 @@ SPHERE_SRC := $(CORE_SRC) $(wildcard varp/manifolds/*.py varp/mvarp/*.py) data/s
 SPHERE_NB := notebooks/04_sphere_mvarp.ipynb
 SPHERE_PANELS := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {print $$1}' data/sphere_experiments.csv)
 SPHERE_IDS := $(sort $(shell echo $(SPHERE_PANELS) | tr ' ' '\n' | sed 's/\([0-9]\)[a-z]$$/\1/'))
-SPHERE_FIGS := $(SPHERE_IDS:%=figures/%.png)
+SPHERE_FIGS := $(SPHERE_IDS:%=figures/%.png) $(SPHERE_IDS:%=figures/%.pdf)
 
 # Notebook 05 (integrators) and 06 (maps) each make their figures in one run.
 STUDY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp/*.py varp/studies/*.py) \
@@ -130,7 +131,7 @@ $(KELLY_IDS:%=build/params/kelly/%.json): build/params/kelly/.split ;
 # an id's rows, % standing for the id).
 define run_batch
 	@stale=$$(for id in $(3); do f=figures/$$id.png; \
-	  if [[ ! -e $$f || -n $$(find $(subst %,$$id,$(PARAMS)) $(2) $(4) -newer $$f -print -quit 2>/dev/null) ]]; \
+	  if [[ ! -e $$f || ! -e figures/$$id.pdf || -n $$(find $(subst %,$$id,$(PARAMS)) $(2) $(4) -newer $$f -print -quit 2>/dev/null) ]]; \
 	  then echo $$id; fi; done | tr '\n' ' '); stale=$${stale% }; \
 	if [[ -z $$stale ]]; then exit 0; fi; \
 	echo "==> figures of $$stale ($(2))"; \
@@ -138,17 +139,18 @@ define run_batch
 	$(PAPERMILL) $(2) build/runs/$(1).ipynb -p experiment "$$stale" -p figures_dir ../build/staging/$(1) $(5) \
 	  || { echo "make figures: experiment $$stale failed; the figures are unchanged (see build/runs/$(1).ipynb)" >&2; \
 	       exit 1; }; \
-	for id in $$stale; do mv -f build/staging/$(1)/$$id.png figures/$$id.png; done; \
+	for id in $$stale; do mv -f build/staging/$(1)/$$id.pdf figures/$$id.pdf; \
+	  mv -f build/staging/$(1)/$$id.png figures/$$id.png; done; \
 	rm -rf build/staging/$(1)
 endef
 
 KELLY_BATCH_1 := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {if (n++ % 2 == 0) print $$1}' data/kelly_experiments.csv)
 KELLY_BATCH_2 := $(filter-out $(KELLY_BATCH_1),$(KELLY_IDS))
-$(KELLY_BATCH_1:%=figures/%.png) &: PARAMS = build/params/kelly/%.json
-$(KELLY_BATCH_1:%=figures/%.png) &: $(KELLY_BATCH_1:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
+$(KELLY_BATCH_1:%=figures/%.png) $(KELLY_BATCH_1:%=figures/%.pdf) &: PARAMS = build/params/kelly/%.json
+$(KELLY_BATCH_1:%=figures/%.png) $(KELLY_BATCH_1:%=figures/%.pdf) &: $(KELLY_BATCH_1:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
 	$(call run_batch,kelly_1,$(KELLY_NB),$(KELLY_BATCH_1),$(KELLY_SRC))
-$(KELLY_BATCH_2:%=figures/%.png) &: PARAMS = build/params/kelly/%.json
-$(KELLY_BATCH_2:%=figures/%.png) &: $(KELLY_BATCH_2:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
+$(KELLY_BATCH_2:%=figures/%.png) $(KELLY_BATCH_2:%=figures/%.pdf) &: PARAMS = build/params/kelly/%.json
+$(KELLY_BATCH_2:%=figures/%.png) $(KELLY_BATCH_2:%=figures/%.pdf) &: $(KELLY_BATCH_2:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
 	$(call run_batch,kelly_2,$(KELLY_NB),$(KELLY_BATCH_2),$(KELLY_SRC))
 
 # The sphere table has one row per panel (fig15a ... fig15d); a figure depends on its panels' rows.
@@ -161,12 +163,12 @@ $(SPHERE_PANELS:%=build/params/sphere/%.json): build/params/sphere/.split ;
 SPHERE_BATCH_1 := $(wordlist 1,3,$(SPHERE_IDS))
 SPHERE_BATCH_2 := $(filter-out $(SPHERE_BATCH_1),$(SPHERE_IDS))
 sphere_rows_of = $(filter build/params/sphere/$(1)%,$(SPHERE_PANELS:%=build/params/sphere/%.json))
-$(SPHERE_BATCH_1:%=figures/%.png) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
-$(SPHERE_BATCH_1:%=figures/%.png) &: $(foreach f,$(SPHERE_BATCH_1),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
+$(SPHERE_BATCH_1:%=figures/%.png) $(SPHERE_BATCH_1:%=figures/%.pdf) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
+$(SPHERE_BATCH_1:%=figures/%.png) $(SPHERE_BATCH_1:%=figures/%.pdf) &: $(foreach f,$(SPHERE_BATCH_1),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
                                      $(SPHERE_SRC) | $(STAMP)
 	$(call run_batch,sphere_1,$(SPHERE_NB),$(SPHERE_BATCH_1),$(SPHERE_SRC))
-$(SPHERE_BATCH_2:%=figures/%.png) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
-$(SPHERE_BATCH_2:%=figures/%.png) &: $(foreach f,$(SPHERE_BATCH_2),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
+$(SPHERE_BATCH_2:%=figures/%.png) $(SPHERE_BATCH_2:%=figures/%.pdf) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
+$(SPHERE_BATCH_2:%=figures/%.png) $(SPHERE_BATCH_2:%=figures/%.pdf) &: $(foreach f,$(SPHERE_BATCH_2),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
                                      $(SPHERE_SRC) | $(STAMP)
 	$(call run_batch,sphere_2,$(SPHERE_NB),$(SPHERE_BATCH_2),$(SPHERE_SRC))
 

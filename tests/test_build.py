@@ -40,6 +40,24 @@ def test_save_figure_gives_the_same_bytes_twice(tmp_path):
     assert a == b and b"Software" not in a
 
 
+def test_save_figure_gives_the_same_pdf_twice(tmp_path):
+    fig = matplotlib.figure.Figure(figsize=(3, 2))
+    fig.add_subplot().plot([0, 1, 2], [2, 0, 1])
+    a = save_figure(fig, tmp_path / "a.pdf").read_bytes()
+    b = save_figure(fig, tmp_path / "b.pdf").read_bytes()
+    assert a.startswith(b"%PDF") and a == b and b"CreationDate" not in a
+
+
+def test_every_paper_figure_has_its_vector_copy():
+    """Figures 2-20 (and their variants) come as a PNG and a PDF, made by the same run."""
+    pngs = sorted(p.stem for p in (ROOT / "figures").glob("fig*.png"))
+    pdfs = sorted(p.stem for p in (ROOT / "figures").glob("fig*.pdf"))
+    assert len(pngs) >= 19 and pngs == pdfs
+    for stem in pdfs:
+        head = (ROOT / "figures" / f"{stem}.pdf").read_bytes()[:8]
+        assert head.startswith(b"%PDF"), stem
+
+
 @pytest.fixture
 def project_copy(tmp_path):
     """A copy of the project (sharing its .venv) where `make figures` may be broken at will."""

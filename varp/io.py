@@ -32,16 +32,23 @@ def atomic_path(path, suffix: str = ""):
 
 
 def save_figure(fig, path, dpi: int = DPI) -> Path:
-    """Save a matplotlib Figure to `path` atomically; PNG without varying metadata.
+    """Save a matplotlib Figure to `path` atomically, in the format its suffix names (PNG, or a vector
+    PDF for print), without varying metadata.
 
     >>> import matplotlib.figure, tempfile, pathlib
     >>> out = pathlib.Path(tempfile.mkdtemp()) / "empty.png"
     >>> save_figure(matplotlib.figure.Figure(figsize=(1, 1)), out).name
     'empty.png'
+    >>> a = save_figure(matplotlib.figure.Figure(figsize=(1, 1)), out.with_suffix(".pdf")).read_bytes()
+    >>> a == save_figure(matplotlib.figure.Figure(figsize=(1, 1)), out.with_suffix(".pdf")).read_bytes()
+    True
     """
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"
-    metadata = {"Software": None} if fmt == "png" else None
+    # No field that changes from run to run or from machine to machine: same figure, same bytes.
+    metadata = {"png": {"Software": None},
+                "pdf": {"Creator": None, "Producer": None, "CreationDate": None, "ModDate": None},
+                "svg": {"Creator": None, "Date": None}}.get(fmt)
     with atomic_path(path, suffix=f".{fmt}") as tmp:
         fig.savefig(tmp, format=fmt, dpi=dpi, metadata=metadata)
     return path
@@ -53,3 +60,17 @@ def write_text(path, text: str) -> Path:
     with atomic_path(path) as tmp:
         tmp.write_text(text)
     return path
+
+
+def save_paper_figure(fig, figures_dir, name: str) -> Path:
+    """A figure of the paper's (Figures 2-20): `name`.png for the screen and `name`.pdf, a vector copy
+    for print (the potential's surface or image stays a raster inside it).
+
+    A constrained layout with colour bars and insets settles on its second pass, so the layout runs
+    once before the first save: the PNG and the PDF then show the same, settled, layout."""
+    engine = fig.get_layout_engine()
+    if engine is not None:
+        engine.execute(fig)
+    png = save_figure(fig, Path(figures_dir) / f"{name}.png")
+    save_figure(fig, Path(figures_dir) / f"{name}.pdf")
+    return png

@@ -8,6 +8,7 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..figures import styled
 from . import metrics as AM
 from .model import boresight
 
@@ -42,6 +43,7 @@ def _circle(centre, radius):
     return math.cos(radius) * c + math.sin(radius) * (np.cos(t) * a + np.sin(t) * b)
 
 
+@styled
 def boresight_figure(items, title: str = "") -> Figure:
     """items: [(experiment, run, setup)]. Left: the boresight b = R e_z on S^2 (seen from the Sun's side)
     with the keep-out cone; right: the distance to the target attitude and the Sun angle against time."""
@@ -79,9 +81,9 @@ def boresight_figure(items, title: str = "") -> Figure:
     ax.plot(bT @ e1, bT @ e2, marker="X", color="k", ms=10, ls="", label="boresight at the target attitude")
     ax.set_aspect("equal")
     ax.set_axis_off()
-    ax.set_title("the boresight b = R e_z on the sphere (dotted: far side)", fontsize=10)
+    ax.set_title("the boresight $b = R\\,e_z$ on the sphere (dotted: far side)", fontsize=10)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.0), fontsize=8, ncol=3, frameon=False)
-    ad.set_ylabel("d(R, R_T) (deg)")
+    ad.set_ylabel("$d(R, R_T)$ (deg)")
     ad.set_title("distance to the target attitude", fontsize=10)
     ad.axhline(math.degrees(0.1), color="0.4", lw=0.8, ls="--")
     ad.text(0.99, 0.07, "arrival radius 0.1 rad", transform=ad.transAxes, ha="right", fontsize=8, color="0.3")

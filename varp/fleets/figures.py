@@ -11,12 +11,21 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter, ScalarFormatter
 
+from ..figures import styled
 from ..kelly import fleet
 from ..manifolds import Sphere
 from ..mvarp import fleet as mvarp_fleet
 
 
+def _plain_log_labels(ax) -> None:
+    """Log-scale ticks written as plain numbers (0.3, 1, 3), not as powers of ten (3 × 10^-1)."""
+    ax.yaxis.set_major_formatter(ScalarFormatter())
+    ax.yaxis.set_minor_formatter(FuncFormatter(lambda v, _: f"{v:g}" if f"{v:.0e}"[0] in "25" else ""))
+
+
+@styled
 def fleet_figure(run, setup, title: str, safety: float) -> Figure:
     """(a) the robots' paths from above, coloured by time, starts as dots, targets as stars, obstacles
     and walls as crosses; (b) the smallest distance between two robots against time, with the safety
@@ -51,7 +60,7 @@ def fleet_figure(run, setup, title: str, safety: float) -> Figure:
     ax.set_ylabel("y (m)")
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncols=4, fontsize=8, frameon=False)
     cbar = fig.colorbar(lc, ax=ax, shrink=0.8)
-    cbar.set_label(f"time (share of t_f = {t[-1]:g} s)")
+    cbar.set_label(f"time (share of $t_f$ = {t[-1]:g} s)")
     ax.set_title("(a) paths, coloured by time", loc="left", fontsize=10)
     d = fleet.pair_distance(run)
     bx.plot(t, d, color="k", lw=1)
@@ -59,6 +68,7 @@ def fleet_figure(run, setup, title: str, safety: float) -> Figure:
     bx.annotate(f"safety distance {safety:g} m", (t[-1], safety), xytext=(-4, 4), textcoords="offset points",
                 ha="right", va="bottom", color="#c62828", fontsize=8)
     bx.set_yscale("log")
+    _plain_log_labels(bx)
     bx.set_xlabel("t (s)")
     bx.set_ylabel("closest pair distance (m)")
     bx.set_title("(b) the two closest robots", loc="left", fontsize=10)
@@ -67,6 +77,7 @@ def fleet_figure(run, setup, title: str, safety: float) -> Figure:
     return fig
 
 
+@styled
 def sphere_fleet_figure(run, setup, title: str, keep_apart: float) -> Figure:
     """(a) every agent's path in latitude and longitude; (b) each agent's distance to the target; (c)
     the closest pair's distance, with the `keeps_apart` line (half the pair's l_r)."""
@@ -89,6 +100,7 @@ def sphere_fleet_figure(run, setup, title: str, keep_apart: float) -> Figure:
     ax.set_aspect("equal")
     ax.set_title("(a) paths (dots: starts, star: target)", loc="left", fontsize=10)
     bx.set_yscale("log")
+    _plain_log_labels(bx)
     bx.set_xlabel("step")
     bx.set_ylabel("distance to the target (rad)")
     bx.legend(fontsize=7, ncols=2)
@@ -97,6 +109,7 @@ def sphere_fleet_figure(run, setup, title: str, keep_apart: float) -> Figure:
     cx.axhline(keep_apart, color="#c62828", ls="--", lw=1, label=f"half the pair's l_r: {keep_apart:g} rad")
     cx.legend(loc="upper right", fontsize=8)
     cx.set_yscale("log")
+    _plain_log_labels(cx)
     cx.set_xlabel("step")
     cx.set_ylabel("closest pair distance (rad)")
     cx.set_title("(c) the two closest agents", loc="left", fontsize=10)

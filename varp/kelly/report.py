@@ -15,7 +15,8 @@ import numpy as np
 import pandas as pd
 
 from ..claims import ClaimsReport, claims_for, evaluate, references, support_table
-from ..io import save_figure
+from ..figures import caption_line, parameter_text, radians_text, symbols
+from ..io import save_paper_figure
 from ..paths import DATA
 from ..tables import pick
 from .figures import kelly_figure
@@ -82,12 +83,34 @@ class KellyReport(ClaimsReport):
             return None
         setup, run, m = self.setup(exp), self.run(exp), self.metrics(exp)
         row = self.rows[exp]
-        title = self.overridden_title(f"{row['figure']} ({exp}): {row['label']}")
-        fig = kelly_figure(run, setup, title, plot_extent(setup, run), m["arrival_time"])
+        title = self.overridden_title(f"{row['figure']} ({exp}): {symbols(row['label'])}")
+        fig = kelly_figure(run, setup, title, plot_extent(setup, run), m["arrival_time"],
+                           caption_parameters(row))
         if self.figures_dir is not None:
-            save_figure(fig, self.figures_dir / f"{exp}.png")
+            save_paper_figure(fig, self.figures_dir, exp)
         self.judge(self.claims_table(exp))
         return fig
+
+
+def caption_parameters(row: dict) -> str:
+    """The caption's parameters of a row in the paper's symbols, then the values we chose (marked †).
+
+    >>> from varp.kelly.setups import kelly_rows
+    >>> print(caption_parameters(kelly_rows()["fig12"]))
+    $\\alpha$ = 0.2, $\\beta$ = 4.5 kg/s, $C_a^T$ = 4, $\\ell_a^T$ = 5, $t_f$ = 300 s, $\\theta(0)$ = π/2 rad; start (0, 0)†, target (12, 12)†
+    """
+    names = ["alpha", "beta", "Ca_T", "la_T"] + (["Cr_T", "lr_T"] if row["Cr_T"] else [])
+    names += ["Cr_O", "lr_O"] if row["Cr_O"] else []
+    text = caption_line(row, names + ["t_final"], {"beta": "kg/s", "t_final": "s"})
+    chosen = set(row["chosen"])
+    text += ", " + parameter_text("theta0", radians_text(row["theta0_deg"]), "theta0_deg" in chosen, "rad")
+    mark = "†" if {"start_x", "start_y"} & chosen else ""
+    text += f"; start ({row['start_x']:g}, {row['start_y']:g}){mark}"
+    mark = "†" if {"target_x", "target_y"} & chosen else ""
+    text += f", target ({row['target_x']:g}, {row['target_y']:g}){mark}"
+    if row["Cr_O"] and {"obstacles_x", "obstacles_y"} & chosen:
+        text += ", obstacles' places†"
+    return text
 
 
 def placement_robustness(report: KellyReport, experiments, perturbations) -> pd.DataFrame:

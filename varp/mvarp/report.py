@@ -8,10 +8,13 @@
 
 from __future__ import annotations
 
+import re
+
 import pandas as pd
 
 from .. import claims as C
-from ..io import save_figure
+from ..figures import caption_line
+from ..io import save_paper_figure
 from ..paths import DATA
 from .figures import sphere_figure
 from .metrics import metrics
@@ -76,14 +79,7 @@ class SphereReport(C.ClaimsReport):
         return out
 
     def _panel_title(self, panel: str) -> str:
-        r = self.setup(panel).row
-        text = f"({panel[-1]}) " if panel[-1].isalpha() else ""
-        text += f"α = {r['alpha']:g}, C_a = {r['Ca_T']:g}, {r['steps']} steps"
-        if r["Cr_O"]:
-            Cr = " ".join(f"{v:g}" for v in r["Cr_O"])
-            lr = " ".join(f"{v:g}" for v in r["lr_O"])
-            text += f"\nC_r^O = {Cr}, ℓ_r^O = {lr}"
-        return text
+        return panel_title(panel, self.setup(panel).row)
 
     def show(self, figure: str):
         """Run, draw and judge every selected panel of a figure; returns the Figure (or None)."""
@@ -91,10 +87,52 @@ class SphereReport(C.ClaimsReport):
         if not panels:
             print(f"{figure}: not selected in this run")
             return None
-        title = self.overridden_title(f"Figure {figure[3:]} (S²-VARP)")
+        rows = [self.setup(p).row for p in panels]
+        number, _, variant = figure[3:].partition("_")
+        name = f"Figure {number}" + (f" (variant: {variant})" if variant else "")
+        title = self.overridden_title(f"{name} (S²-VARP): {scene(rows)}")
         fig = sphere_figure([(self.run(p), self.setup(p), self._panel_title(p)) for p in panels],
                             title, self.settings["arrival_radius"])
         if self.figures_dir is not None:
-            save_figure(fig, self.figures_dir / f"{figure}.png")
+            save_paper_figure(fig, self.figures_dir, figure)
         self.judge(pd.concat([self.claims_table(p) for p in panels], ignore_index=True))
         return fig
+
+
+NUMBERS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five"}
+
+
+def scene(rows) -> str:
+    """What a figure shows, from its rows' obstacles (the caption's italic title).
+
+    >>> scene([{"obstacle_lat": ()}]), scene([{"obstacle_lat": (0.0, 0.0)}])
+    ('single target, no obstacles', 'target and two obstacles')
+    """
+    n = max(len(r["obstacle_lat"]) for r in rows)
+    if n == 0:
+        return "single target, no obstacles"
+    if n <= 2:
+        return f"target and {NUMBERS[n]} obstacle" + ("s" if n > 1 else "")
+    return f"potential wall (or 'barrier') of {NUMBERS.get(n, n)} obstacles"
+
+
+def panel_title(panel: str, row: dict) -> str:
+    """A panel's parameters in the paper's symbols, the values we chose marked † (Fig 18 and 19
+    share theirs, and differ by the number of obstacles, which the title says).
+
+    >>> from varp.mvarp.setups import sphere_rows
+    >>> panel_title("fig17_core", sphere_rows()["fig17_core"]).startswith("$\\\\alpha$")
+    True
+    >>> print(panel_title("fig20b", sphere_rows()["fig20b"]))
+    (b) $\\alpha$ = 2, $C_a^T$ = 5, $\\ell_a^T$ = 0.2†, $C_r^T$ = 0.5†, $\\ell_r^T$ = 0.2†, 3000 steps†
+    $C_r^O$ = 2, $\\ell_r^O$ = 0.07, three obstacles†
+    """
+    head = f"({panel[-1]}) " if re.fullmatch(r"fig\d+[a-z]", panel) else ""    # fig20b, not fig17_core
+    text = head + caption_line(row, ["alpha", "Ca_T", "la_T", "Cr_T", "lr_T"])
+    text += f", {row['steps']} steps" + ("†" if "steps" in row["chosen"] else "")
+    n = len(row["obstacle_lat"])
+    if n:
+        mark = "†" if {"obstacle_lat", "obstacle_lon"} & set(row["chosen"]) else ""
+        text += "\n" + caption_line(row, ["Cr_O", "lr_O"]) + f", {NUMBERS.get(n, n)} obstacle"
+        text += ("s" if n > 1 else "") + mark
+    return text

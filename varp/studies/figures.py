@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from matplotlib.ticker import NullFormatter
 
+from ..figures import styled, symbols
 from ..kelly import compiled as kelly_compiled
 
 #: The colour of each outcome of a map.
@@ -28,6 +29,7 @@ def percent(x: float) -> str:
     return f"{100 * x:.1f} %" if 0 < x < 0.01 else f"{100 * x:.0f} %"
 
 
+@styled
 def convergence(kelly_conv, sphere_conv, order, sphere_info: dict, error_floor: float) -> Figure:
     """Global error against h (log-log): the Kelly robot (left) and S^2 (right).
 
@@ -36,7 +38,7 @@ def convergence(kelly_conv, sphere_conv, order, sphere_info: dict, error_floor: 
     {panel: info} the S^2 runs' second return values (with the compiled Euler check at tiny h).
     Errors at or below `error_floor` are the references' own and are not drawn.
     """
-    fig = Figure(figsize=(11, 4.4), layout="constrained")
+    fig = Figure(figsize=(11, 6.0), layout="constrained")
     axes = fig.subplots(1, 2)
     for ax, conv, model, unit in ((axes[0], kelly_conv, "kelly", "m"), (axes[1], sphere_conv, "sphere", "rad")):
         for k, ((exp, method), g) in enumerate(conv.groupby(["experiment", "method"], sort=False)):
@@ -56,15 +58,17 @@ def convergence(kelly_conv, sphere_conv, order, sphere_info: dict, error_floor: 
         ax.set_xticks(ticks, [f"{h:g}" for h in ticks], rotation=45, fontsize=8)
         ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel("step h")
-        ax.set_ylabel(f"global error at t_f ({unit})")
+        ax.set_ylabel(f"global error at $t_f$ ({unit})")
         ax.grid(True, which="major", alpha=0.3)
-        ax.legend(fontsize=7.5, loc="lower right")
+        # below the axes: inside, the legend covered the small-h errors
+        ax.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False)
     axes[0].set_title("Kelly robot: eqs 29-32 and RK4 against solve_ivp (DOP853)", fontsize=10)
     axes[1].set_title("S²: eq 52 and geodesic Heun against Heun at h = 1e-5", fontsize=10)
     fig.suptitle("Forward Euler's global error (the paper's h = 0.01 dotted)")
     return fig
 
 
+@styled
 def loop_radius(loops, panels, kelly_experiments, loop_h) -> Figure:
     """Loop radius round the target against h: S^2 panels (left, eq 52 and Heun) and Kelly
     experiments (right, forward Euler and RK4). `loops` has columns model, experiment, method, h,
@@ -99,7 +103,8 @@ def _outcome_image(ax, m, extent, **kwargs) -> None:
               vmax=len(m.categories) - 0.5, interpolation="nearest", **kwargs)
     counts = m.counts().set_index("outcome")["share"]
     for c in m.categories:
-        ax.plot([], [], "s", color=COLOURS[c], ms=9, label=f"{c} ({percent(counts[c])})")
+        if counts[c] > 0:      # a class no cell has would be a legend entry nobody can find
+            ax.plot([], [], "s", color=COLOURS[c], ms=9, label=f"{c} ({percent(counts[c])})")
 
 
 def _interpolated(m) -> str:
@@ -109,6 +114,7 @@ def _interpolated(m) -> str:
     return f" ({100 * m.computed.mean():.0f} % of cells run, the others interpolated)"
 
 
+@styled
 def basin(m, title: str) -> Figure:
     """Outcome and arrival-time maps of a Kelly basin (`varp.studies.maps.OutcomeMap`), with the
     obstacles, the target and the figure's own run."""
@@ -126,7 +132,8 @@ def basin(m, title: str) -> Figure:
     for ax in axes:
         for o in setup.obstacles:
             ax.add_patch(Circle(o.position, o.lr, fill=False, ec="white", lw=1.0, ls="--"))
-            ax.add_patch(Circle(o.position, row["collision_radius"], fc="white", ec="black", lw=0.8))
+            # the collision disc's outline only: the collided cells inside it stay visible
+            ax.add_patch(Circle(o.position, row["collision_radius"], fill=False, ec="white", lw=0.8))
         ax.plot(run["x"], run["y"], "-", color="#d32f2f", lw=0.6, alpha=0.8)
         ax.plot(*setup.target.position, "*", color="#1565c0", ms=16, mec="white", label="target")
         ax.plot(*setup.start, "^", color="#d32f2f", ms=10, mec="white", label="the figure's start")
@@ -136,12 +143,14 @@ def basin(m, title: str) -> Figure:
         ax.set_xlabel("start x (m)")
         ax.set_ylabel("start y (m)")
     axes[0].legend(loc="upper left", fontsize=8, framealpha=0.9)
-    axes[0].set_title("outcome from each start (dashed: obstacles' l_r)", fontsize=10)
+    axes[0].set_title("outcome from each start (dashed: the obstacles' $\\ell_r^O$; "
+                      "solid: collision radius)", fontsize=10)
     axes[1].set_title("arrival time" + _interpolated(m), fontsize=10)
-    fig.suptitle(f"{title}: {m.shape[0]} x {m.shape[1]} starts, t_f = {setup.t_final:g} s")
+    fig.suptitle(f"{symbols(title)}: {m.shape[0]} × {m.shape[1]} starts, $t_f$ = {setup.t_final:g} s")
     return fig
 
 
+@styled
 def regimes(m, other, other_name, panels, rows: dict) -> Figure:
     """Regimes of an S^2 map over (alpha, C_a), with the figures' panels and, when `other` (the same
     map under another scheme) is given, its boundaries; and the median distance to the target."""
@@ -165,18 +174,19 @@ def regimes(m, other, other_name, panels, rows: dict) -> Figure:
             ax.plot(a, c, "o", color="white", mec="black", ms=7)
             ax.annotate(p[3:], (a, c), xytext=(5, 4), textcoords="offset points", fontsize=9,
                         color="black" if ax is axes[0] else "white")
-        ax.set_xlabel("self-propulsion alpha")
-        ax.set_ylabel("target's attraction C_a")
+        ax.set_xlabel("self-propulsion $\\alpha$")
+        ax.set_ylabel("target's attraction $C_a^T$")
     axes[0].legend(loc="upper left", fontsize=8, framealpha=0.9)
     axes[0].set_title("regime after 5000 steps of eq 52 (h = 0.01)", fontsize=10)
     axes[1].set_title("how far from the target it ends up" + _interpolated(m), fontsize=10)
-    fig.suptitle(f"S²-VARP, Figures 15-16: {m.shape[0]} x {m.shape[1]} values of (alpha, C_a)")
+    fig.suptitle(f"S²-VARP, Figures 15-16: {m.shape[0]} × {m.shape[1]} values of ($\\alpha$, $C_a^T$)")
     return fig
 
 
 _VERDICT_COLOURS = {"holds": "#2e7d32", "fails": "#c62828", "inconclusive": "#757575"}
 
 
+@styled
 def support(table, title: str) -> Figure:
     """Every claim's support: the share of draws in which it holds, with its Wilson 95 % interval, one
     row per claim, coloured by the verdict at our geometry (`varp.studies.support.support` tables,

@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from ..figures import styled
 from .metrics import radius_of_gyration
 from .model import SwarmRun, angular_momentum, polarisation
 
@@ -25,6 +26,7 @@ def _frame_indices(run, times):
     return np.array([int(np.argmin(np.abs(run.t - t))) for t in times])
 
 
+@styled
 def snapshots(run, times=None, *, window=None, arrow_length=None, title=None) -> Figure:
     """Positions and velocity arrows at the frames nearest `times` (default: four, evenly spread).
 
@@ -60,6 +62,7 @@ def snapshots(run, times=None, *, window=None, arrow_length=None, title=None) ->
     return fig
 
 
+@styled
 def order_parameters(runs, *, title=None) -> Figure:
     """P(t) and M(t): `runs` is a SwarmRun or a {label: SwarmRun} dict."""
     if isinstance(runs, SwarmRun):
@@ -92,6 +95,7 @@ def _log_edges(centres):
     return np.exp(_edges(np.log(np.asarray(centres, dtype=float))))
 
 
+@styled
 def phase_diagram(table, *, title=None) -> Figure:
     """The (C, l) diagram of `varp.swarm.report.phase_diagram` on log-spaced continuous axes.
 
@@ -143,18 +147,19 @@ def _edges(centres):
     return np.concatenate([[2 * centres[0] - mid[0]], mid, [2 * centres[-1] - mid[-1]]])
 
 
+@styled
 def h_stability(scan, fits, *, title=None) -> Figure:
     """R_g (of the bound part) and the mean nearest-neighbour distance against N, log-log, for the
     cells of `SwarmReport.h_stability`: every seed a dot, the medians joined, the fitted R_g ~ N^gamma
     (with its 95 % interval in the legend), and the sqrt(N) of growth at fixed density (dotted)."""
-    fig = Figure(figsize=(9.0, 3.8), layout="constrained")
+    fig = Figure(figsize=(9.0, 4.6), layout="constrained")
     ax_r, ax_n = fig.subplots(1, 2, sharex=True)
     N_all = np.sort(scan["N"].unique()).astype(float)
     for k, (cell, t) in enumerate(scan.groupby("cell", sort=False)):
         colour = f"C{k}"
         f = fits.loc[cell]
         med = t.groupby("N")[["Rg", "nn"]].median()
-        label = f"C = {t['C'].iloc[0]:g}, $\\ell$ = {t['l'].iloc[0]:g} ($C\\ell^2$ = {t['C_l2'].iloc[0]:.3g})"
+        label = f"$C$ = {t['C'].iloc[0]:g}, $\\ell$ = {t['l'].iloc[0]:g} ($C\\ell^2$ = {t['C_l2'].iloc[0]:.3g})"
         ax_r.plot(t["N"], t["Rg"], ".", color=colour, alpha=0.5, ms=4)
         ax_r.plot(med.index, med["Rg"], "-", color=colour, lw=1)
         fit = np.exp(np.mean(np.log(t["Rg"]) - f["gamma"] * np.log(t["N"]))) * N_all ** f["gamma"]
@@ -173,12 +178,15 @@ def h_stability(scan, fits, *, title=None) -> Figure:
         ax.grid(alpha=0.3)
     ax_r.set_ylabel(r"radius of gyration $R_g$ (bound part)")
     ax_n.set_ylabel("mean nearest-neighbour distance")
-    ax_r.legend(fontsize=6.5, loc="upper left")
+    # under the panels, in two columns: inside, it covered the largest swarms' sizes
+    fig.legend(*ax_r.get_legend_handles_labels(), loc="outside lower center", ncols=2, fontsize=7,
+               frameon=False)
     if title:
         fig.suptitle(title)
     return fig
 
 
+@styled
 def mill_scaling(scan, theory, *, title=None) -> Figure:
     """Levine's mill against N (`SwarmReport.mill_scan`): M and P (median, and the range over seeds as
     bars), and the annulus' inner, mean and outer radius with the radii of a rigid ring mill of the
