@@ -1,0 +1,200 @@
+"""The explorers' figures (notebooks 03 and 04): one figure each, made once, whose artists a redraw
+updates in place (`line.set_data`, `image.set_data`) instead of drawing a new figure, so that a
+slider's redraw stays well under 0.3 s. They take simulation results and draw; nothing here runs.
+
+    KellyCanvas   the plan view over the potential V (eq 4) and the fan thrusts F_R, F_L (eqs 22-23)
+                  with the distance to the target
+    SphereCanvas  S^2 in orthographic projection coloured by V (eq 40), and the geodesic distances to
+                  the target and the nearest obstacle against the step
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from matplotlib import colors
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
+
+from ..kelly.metrics import distance_to as plane_distance
+from ..kelly.metrics import plot_extent
+from ..mvarp.metrics import distance_to, positions
+from ..mvarp.model import potential as sphere_potential
+from ..potentials import potential
+
+PATH, TARGET, OBSTACLE = "tab:red", "navy", "darkorange"
+
+
+def _clim(V) -> tuple:
+    """A colour range clipped to the 1-99 % of V, so that the pit and the spikes do not wash out the rest."""
+    lo, hi = np.nanpercentile(V, [1, 99])
+    return (float(lo), float(hi) if hi > lo else float(lo) + 1.0)
+
+
+class KellyCanvas:
+    """The Kelly explorer's figure: (left) the plan view, V (eq 4) as shading, the path, the start,
+    the target and the obstacles with their repulsive range ℓ_r dashed; (right) F_R(t), F_L(t) and
+    the distance to the target."""
+
+    def __init__(self, grid: int = 90):
+        self.grid = grid
+        self.figure = fig = Figure(figsize=(11, 4.4))
+        FigureCanvasAgg(fig)   # headless: canvas.draw() renders (a bare Figure's canvas draws nothing)
+        fig.subplots_adjust(left=0.06, right=0.93, bottom=0.12, top=0.88, wspace=0.25)
+        self.title = fig.suptitle("", fontsize=11)
+        self.plan, self.fans = fig.subplots(1, 2, width_ratios=[1, 1.3])
+        self.V = self.plan.imshow(np.zeros((2, 2)), origin="lower", cmap="Blues_r", interpolation="bilinear")
+        (self.path,) = self.plan.plot([], [], color=PATH, lw=1.2, label="trajectory")
+        (self.start,) = self.plan.plot([], [], "ko", ms=5, label="start")
+        (self.target,) = self.plan.plot([], [], "*", color=TARGET, ms=14, label="target")
+        (self.obstacles,) = self.plan.plot([], [], "x", color=OBSTACLE, ms=8, mew=2, label="obstacle")
+        self.ranges = []
+        self.plan.set_aspect("equal")
+        self.plan.set_xlabel("x (m)")
+        self.plan.set_ylabel("y (m)")
+        self.plan.legend(loc="lower right", fontsize=8)
+        (self.FR,) = self.fans.plot([], [], color="tab:orange", lw=0.9, label="F_R")
+        (self.FL,) = self.fans.plot([], [], color="tab:green", lw=0.9, label="F_L")
+        self.fans.axhline(0, color="0.6", lw=0.6)
+        self.fans.set_xlabel("t (s)")
+        self.fans.set_ylabel("fan thrust (N)")
+        self.fans.grid(True, lw=0.3)
+        self.dist_axes = self.fans.twinx()
+        (self.distance,) = self.dist_axes.plot([], [], color="k", lw=0.8, ls="--", label="distance to target")
+        self.dist_axes.set_ylabel("distance to target (m)")
+        lines = [self.FR, self.FL, self.distance]
+        self.fans.legend(lines, [line.get_label() for line in lines], loc="upper right", fontsize=8)
+
+    def update(self, setup, run, title: str) -> None:
+        """Redraw for the set-up `setup` (a `KellySetup`) and its run (columns t x y FR FL)."""
+        x0, x1, y0, y1 = extent = plot_extent(setup, run)
+        X, Y = np.meshgrid(np.linspace(x0, x1, self.grid), np.linspace(y0, y1, self.grid))
+        V = potential(setup.sources, np.stack([X, Y], axis=-1))
+        self.V.set_data(V)
+        self.V.set_extent(extent)
+        self.V.set_clim(*_clim(V))
+        x, y, t = run["x"].to_numpy(), run["y"].to_numpy(), run["t"].to_numpy()
+        self.path.set_data(x, y)
+        self.start.set_data([setup.start[0]], [setup.start[1]])
+        self.target.set_data([setup.target.position[0]], [setup.target.position[1]])
+        self.obstacles.set_data([o.position[0] for o in setup.obstacles], [o.position[1] for o in setup.obstacles])
+        for c in self.ranges:
+            c.remove()
+        self.ranges = [self.plan.add_patch(Circle(o.position, o.lr, fill=False, ls="--", lw=0.8, color=OBSTACLE))
+                       for o in setup.obstacles]
+        self.plan.set_xlim(x0, x1)
+        self.plan.set_ylim(y0, y1)
+        self.FR.set_data(t, run["FR"].to_numpy())
+        self.FL.set_data(t, run["FL"].to_numpy())
+        self.distance.set_data(t, plane_distance(x, y, setup.target.position))
+        for ax in (self.fans, self.dist_axes):
+            ax.relim()
+            ax.autoscale_view()
+        self.dist_axes.set_ylim(bottom=0)
+        self.title.set_text(title)
+
+
+class SphereCanvas:
+    """The sphere explorer's figure: (left) S^2 seen from above the midpoint of the start and the
+    target (an orthographic projection), coloured by V (eq 40), with a 30° graticule, the path
+    (solid on the near side, faint behind), the start, the target and the obstacles; (right) the
+    geodesic distances to the target and the nearest obstacle against the step."""
+
+    def __init__(self, arrival_radius: float | None = None, grid: int = 160):
+        self.grid = grid
+        self.figure = fig = Figure(figsize=(9.5, 4.4))
+        FigureCanvasAgg(fig)
+        fig.subplots_adjust(left=0.02, right=0.97, bottom=0.12, top=0.88, wspace=0.15)
+        self.title = fig.suptitle("", fontsize=11)
+        self.globe, self.dist = fig.subplots(1, 2, width_ratios=[1, 1.3])
+        self.V = self.globe.imshow(np.zeros((2, 2)), origin="lower", extent=(-1, 1, -1, 1), cmap="Blues_r",
+                                   norm=colors.PowerNorm(0.4, 0.0, 1.0, clip=True), interpolation="bilinear")
+        self.globe.add_patch(Circle((0, 0), 1.0, fill=False, color="0.3", lw=0.8))
+        (self.graticule,) = self.globe.plot([], [], color="0.55", lw=0.35)
+        (self.path_behind,) = self.globe.plot([], [], color=PATH, lw=0.8, alpha=0.3)
+        (self.path,) = self.globe.plot([], [], color=PATH, lw=1.4)
+        (self.start,) = self.globe.plot([], [], "o", color="k", ms=5)
+        (self.target,) = self.globe.plot([], [], "*", color=TARGET, mec="white", ms=14)
+        (self.obstacles,) = self.globe.plot([], [], "X", color=OBSTACLE, mec="k", ms=8)
+        self.globe.set_xlim(-1.05, 1.05)
+        self.globe.set_ylim(-1.05, 1.05)
+        self.globe.set_aspect("equal")
+        self.globe.set_axis_off()
+        (self.to_target,) = self.dist.plot([], [], color=TARGET, lw=0.9, label="to target")
+        (self.to_obstacle,) = self.dist.plot([], [], color=OBSTACLE, lw=0.8, label="to nearest obstacle")
+        if arrival_radius is not None:   # 'reaches' (data/metric_settings.csv)
+            self.dist.axhline(arrival_radius, color="0.5", ls=":", lw=0.8)
+        self.dist.set_xlabel("step")
+        self.dist.set_ylabel("distance (rad)")
+        self.dist.grid(True, lw=0.3)
+        self.dist.legend(fontsize=8, loc="upper right")
+        self.view = None
+
+    @staticmethod
+    def frame(setup) -> np.ndarray:
+        """The view's orthonormal frame (right, up, towards the viewer): from above the midpoint of
+        the start and the target, north up (so the view moves only when the start does)."""
+        q, x0 = np.asarray(setup.target.position), np.asarray(setup.x0)
+        w = q + x0
+        w = w / np.linalg.norm(w) if np.linalg.norm(w) > 1e-6 else q
+        up = np.array([0.0, 0.0, 1.0]) - w[2] * w
+        up = up / np.linalg.norm(up) if np.linalg.norm(up) > 1e-6 else np.cross(w, [0.0, 1.0, 0.0])
+        return np.stack([np.cross(up, w), up, w])
+
+    def _background(self, setup, frame) -> None:
+        s = np.linspace(-1.0, 1.0, self.grid)
+        U, W = np.meshgrid(s, s)
+        inside = U ** 2 + W ** 2 < 1.0
+        depth = np.sqrt(np.where(inside, 1.0 - U ** 2 - W ** 2, 0.0))
+        points = np.stack([U, W, depth], axis=-1)[inside] @ frame    # screen -> ambient R^3
+        V = np.full(U.shape, np.nan)
+        V[inside] = sphere_potential(setup.manifold, setup.sources, points)
+        self.V.set_data(V)
+        self.V.set_clim(*_clim(V[inside]))
+
+    def _graticule(self, frame) -> None:
+        t = np.radians(np.arange(-180.0, 181.0, 2.0))
+        lines = [np.stack([math.cos(a) * np.cos(t), math.cos(a) * np.sin(t), np.full_like(t, math.sin(a))], -1)
+                 for a in np.radians(np.arange(-60.0, 61.0, 30.0))]
+        lines += [np.stack([np.cos(t / 2) * math.cos(b), np.cos(t / 2) * math.sin(b), np.sin(t / 2)], -1)
+                  for b in np.radians(np.arange(-180.0, 180.0, 30.0))]
+        pts = np.concatenate([np.vstack([line, [np.nan] * 3]) for line in lines])
+        xy = self._project(pts, frame, front=True)
+        self.graticule.set_data(xy[:, 0], xy[:, 1])
+
+    @staticmethod
+    def _project(points, frame, front: bool) -> np.ndarray:
+        """Screen coordinates of `points` on the near (front) or the far side, NaN elsewhere."""
+        p = np.asarray(points, dtype=float).reshape(-1, 3) @ frame.T
+        keep = (p[:, 2] >= 0.0) if front else (p[:, 2] < 0.0)
+        return np.where(keep[:, None], p[:, :2], np.nan)
+
+    def update(self, setup, run, title: str) -> None:
+        """Redraw for the set-up `setup` (a `SphereSetup` on S^2) and its run (eq 52)."""
+        frame = self.frame(setup)
+        self._background(setup, frame)
+        if self.view is None or not np.allclose(frame, self.view):
+            self._graticule(frame)
+            self.view = frame
+        x = positions(run)
+        for line, front in ((self.path, True), (self.path_behind, False)):
+            xy = self._project(x, frame, front)
+            line.set_data(xy[:, 0], xy[:, 1])
+        for marker, pts in ((self.start, [setup.x0]), (self.target, [setup.target.position]),
+                            (self.obstacles, [o.position for o in setup.obstacles])):
+            xy = self._project(pts, frame, True) if pts else np.empty((0, 2))
+            marker.set_data(xy[:, 0], xy[:, 1])
+        step = run["step"].to_numpy()
+        self.to_target.set_data(step, distance_to(run, setup.target.position, setup.manifold))
+        if setup.obstacles:
+            d = np.min([distance_to(run, o.position, setup.manifold) for o in setup.obstacles], axis=0)
+            self.to_obstacle.set_data(step, d)
+        else:
+            self.to_obstacle.set_data([], [])
+        self.dist.relim()
+        self.dist.autoscale_view()
+        self.dist.set_ylim(bottom=0)
+        self.title.set_text(title)
+

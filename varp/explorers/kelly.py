@@ -1,0 +1,106 @@
+"""The Kelly robot's explorer (notebook 03): sliders for α, C_a, ℓ_a, C_r, ℓ_r and the start z(0),
+redrawing the plan view and the fan thrusts F_R, F_L (eqs 22-23) of one forward-Euler run
+(eqs 29-32) by varp's compiled loop (`varp.kelly.compiled.trajectory`), in a fraction of a second.
+
+It starts from a row of `data/kelly_experiments.csv`, so its first figure has the caption's values;
+any other column of the row can be fixed at the start (`KellyExplorer("fig03", t_final=600)`).
+C_r and ℓ_r are the obstacles' repulsion (one value for all of them), or the target's in a row
+without obstacles.
+
+>>> ex = KellyExplorer("fig03")
+>>> ex.defaults
+{'alpha': 0.2, 'Ca': 4.0, 'la': 5.0, 'Cr': 3.0, 'lr': 0.5, 'start_x': 0.0, 'start_y': 0.0}
+>>> setup, run = ex.run(alpha=0.5)
+>>> setup.alpha, round(float(run["t"].iloc[-1]), 6)
+(0.5, 300.0)
+>>> ex.run(la=0.0)
+Traceback (most recent call last):
+...
+ValueError: la (ℓ_a, the target's attractive range, m) must be > 0, got 0.0
+"""
+
+from __future__ import annotations
+
+from .._checks import finite_real, nonnegative, positive
+from ..kelly.compiled import trajectory
+from ..kelly.metrics import arrival_index, distance_to
+from ..kelly.setups import kelly_rows, kelly_setup
+from ..paths import DATA
+from ..tables import read_settings
+from . import panel as P
+from .figures import KellyCanvas
+
+SLIDERS = (
+    P.Slider("alpha", "α (N)", 0.05, 2.0, 0.05, "α, the self-propelling magnitude, N", positive),
+    P.Slider("Ca", "C_a", 0.0, 40.0, 0.5, "C_a, the target's attractive magnitude", nonnegative),
+    P.Slider("la", "ℓ_a (m)", 0.5, 40.0, 0.5, "ℓ_a, the target's attractive range, m", positive),
+    P.Slider("Cr", "C_r", 0.0, 10.0, 0.1, "C_r, the repulsive magnitude", nonnegative),
+    P.Slider("lr", "ℓ_r (m)", 0.1, 5.0, 0.1, "ℓ_r, the repulsive range, m", positive),
+    P.Slider("start_x", "start x (m)", -5.0, 20.0, 0.5, "start x, m", finite_real),
+    P.Slider("start_y", "start y (m)", -5.0, 20.0, 0.5, "start y, m", finite_real),
+)
+#: 'at the target' (data/metric_settings.csv), for the summary line.
+ARRIVAL_RADIUS = read_settings(DATA / "metric_settings.csv", "kelly")["arrival_radius"]
+
+
+class KellyExplorer(P.Explorer):
+    """One row of `data/kelly_experiments.csv` and the values the sliders replace in it.
+
+    Parameters
+    ----------
+    experiment : str
+        The row the explorer starts from ("fig03"): its values are the first figure's.
+    **fixed
+        Other columns of the table fixed for every redraw (`t_final=600`, `obstacles_x="10 11"`),
+        checked as papermill overrides are.
+    """
+
+    sliders = SLIDERS
+
+    def __init__(self, experiment: str = "fig03", **fixed):
+        super().__init__()
+        self.experiment, self.fixed = experiment, dict(fixed)
+        self.rows = kelly_rows()                 # read once: a redraw only builds a set-up
+        base = self.setup(self.fixed)            # checks the row and the fixed values now
+        if base.obstacles:   # several obstacles with different repulsions (Fig 6) show the largest
+            Cr, lr = "Cr_O", "lr_O"
+            Cr0, lr0 = max(o.Cr for o in base.obstacles), max(o.lr for o in base.obstacles)
+        else:
+            Cr, lr, Cr0, lr0 = "Cr_T", "lr_T", base.target.Cr, base.target.lr
+        self.columns = {"alpha": "alpha", "Ca": "Ca_T", "la": "la_T", "Cr": Cr, "lr": lr,
+                        "start_x": "start_x", "start_y": "start_y"}
+        self.defaults = {"alpha": base.alpha, "Ca": base.target.Ca, "la": base.target.la, "Cr": Cr0,
+                         "lr": lr0, "start_x": base.start[0], "start_y": base.start[1]}
+
+    def setup(self, overrides: dict):
+        return kelly_setup(self.experiment, overrides, rows=self.rows)
+
+    @staticmethod
+    def simulate(setup):
+        """Forward Euler (eqs 29-32) with the thrusts of eqs 22-23 in the columns FR, FL."""
+        return trajectory(setup)
+
+    def make_canvas(self):
+        return KellyCanvas()
+
+    def title(self, setup) -> str:
+        return f"{setup.row['figure']} ({self.experiment})"
+
+    @staticmethod
+    def summary(setup, run) -> str:
+        """When the run first comes within ARRIVAL_RADIUS of the target, and how near it passes the
+        obstacles (rounded: what a batch run prints is the same on every machine)."""
+        x, y, t = run["x"].to_numpy(), run["y"].to_numpy(), run["t"].to_numpy()
+        k = arrival_index(distance_to(x, y, setup.target.position), ARRIVAL_RADIUS)
+        text = (f"reaches the target (within {ARRIVAL_RADIUS:g} m) at t = {t[k]:.1f} s" if k is not None
+                else f"does not reach the target (within {ARRIVAL_RADIUS:g} m) in {t[-1]:g} s")
+        if setup.obstacles:
+            nearest = min(distance_to(x, y, o.position).min() for o in setup.obstacles)
+            text += f"; nearest an obstacle: {nearest:.2f} m"
+        return text
+
+
+def explore(experiment: str = "fig03", with_sliders: bool | None = None, **fixed):
+    """Notebook 03's explorer: the figure of `experiment`'s row and, at a live frontend, sliders for
+    α, C_a, ℓ_a, C_r, ℓ_r and the start that redraw it (`varp.explorers.panel.explore`)."""
+    return P.explore(KellyExplorer(experiment, **fixed), with_sliders)

@@ -1,0 +1,191 @@
+"""What the explorers of notebooks 03 and 04 share: the sliders, the base class that turns their
+values into a run of varp's own compiled loop, and the widget panel that redraws when one moves.
+
+An explorer starts from one row of an experiment table, so that its first figure has the caption's
+values; each slider replaces one value of that row, and only the sliders that were moved do (a row
+value beyond a slider's range, or one of several obstacles' repulsions, stays the row's until its
+slider moves). In a batch run (`VARP_BATCH` set: make test, make figures) or without a person at a
+frontend (papermill, nbval, nbconvert: they run the kernel with stdin off) `explore` shows that
+first figure alone, as a PNG, so that a notebook's stored output is a figure and no widget state.
+
+>>> from varp._checks import positive
+>>> s = Slider("alpha", "α (N)", 0.05, 2.0, 0.05, "α, the self-propelling magnitude, N", positive)
+>>> s.clip(5.0), s.clip(0.2)
+(2.0, 0.2)
+>>> s.checked(0.0)
+Traceback (most recent call last):
+...
+ValueError: alpha (α, the self-propelling magnitude, N) must be > 0, got 0.0
+"""
+
+from __future__ import annotations
+
+import html
+import io
+import os
+import sys
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+import ipywidgets as widgets
+from IPython.display import display
+
+#: The resolution of the widget's PNG (the batch figure uses the notebook's inline settings).
+WIDGET_DPI = 72
+
+
+@dataclass(frozen=True)
+class Slider:
+    """One slider: the explorer's parameter `name`, its label, range and step, what it is (for
+    error messages) and the varp check its value must pass (`varp._checks.positive`, ...)."""
+
+    name: str
+    label: str
+    low: float
+    high: float
+    step: float
+    what: str
+    check: Callable
+
+    def clip(self, value: float) -> float:
+        """`value` inside the slider's range (where a row's own value beyond it is shown)."""
+        return min(max(float(value), self.low), self.high)
+
+    def checked(self, value) -> float:
+        """`value`, checked by varp: a ValueError names the slider and what it is."""
+        return self.check(f"{self.name} ({self.what})", value)
+
+    def widget(self, value: float) -> widgets.FloatSlider:
+        # continuous_update=False: one redraw when the slider is let go, not one per pixel dragged.
+        return widgets.FloatSlider(value=self.clip(value), min=self.low, max=self.high, step=self.step,
+                                   description=self.label, continuous_update=False, readout_format=".3g",
+                                   style={"description_width": "7em"}, layout=widgets.Layout(width="24em"))
+
+
+class Explorer:
+    """One row of a table, the sliders that replace its values, and a canvas that draws a run.
+
+    A subclass sets `sliders` (a tuple of `Slider`), and in `__init__` `defaults` (the sliders' first
+    values: the row's), `columns` ({slider: table column}) and `fixed` (columns fixed for every
+    redraw); it builds the set-up in `setup(overrides)`, runs it in `simulate(setup)` (varp's compiled
+    loop), summarises a run in `summary(setup, run)` and makes its canvas in `make_canvas()` (an
+    object with `.figure` and `.update(setup, run, title)`, from `varp.explorers.figures`).
+    """
+
+    sliders: tuple = ()
+
+    def __init__(self):
+        self._canvas = None
+        self.last = None        # (set-up, run) of the last figure drawn
+
+    @property
+    def canvas(self):
+        """The figure and its artists, made on the first draw and updated in place after it."""
+        if self._canvas is None:
+            self._canvas = self.make_canvas()
+        return self._canvas
+
+    def overrides(self, **values) -> dict:
+        """The table overrides of the slider values `values`, checked: an error names its slider."""
+        by_name = {s.name: s for s in self.sliders}
+        out = dict(self.fixed)
+        for name, value in values.items():
+            if name not in by_name:
+                raise ValueError(f"{name!r} is not a slider of the explorer; sliders: {', '.join(by_name)}")
+            value = by_name[name].checked(value)
+            # The obstacles' C_r, l_r are list columns: one value applies to every obstacle.
+            out[self.columns[name]] = repr(value) if self.columns[name].endswith("_O") else value
+        return out
+
+    def run(self, **values):
+        """(set-up, run) of the row with the slider values `values` (none: the row's own)."""
+        setup = self.setup(self.overrides(**values))
+        return setup, self.simulate(setup)
+
+    def draw(self, **values):
+        """Run at the slider values `values` and redraw the canvas's artists; returns the Figure.
+
+        A value that varp refuses raises its ValueError before anything is redrawn."""
+        setup, run = self.run(**values)
+        changed = ", ".join(f"{k} = {v:g}" for k, v in values.items())
+        self.canvas.update(setup, run, self.title(setup) + (f"; {changed}" if changed else ""))
+        self.last = (setup, run)
+        return self.canvas.figure
+
+    def show(self, **values) -> None:
+        """The figure at `values` as a PNG, and its summary line (what a batch run stores)."""
+        fig = self.draw(**values)
+        print(self.summary(*self.last))
+        display(fig)
+
+
+def interactive() -> bool:
+    """Whether to show sliders: in a Jupyter kernel driven by a person's frontend (JupyterLab,
+    Notebook, VS Code: they let the kernel ask for input), unless VARP_BATCH is set. papermill,
+    nbconvert and nbval run kernels with stdin off; their stored outputs must be the static figure."""
+    if os.environ.get("VARP_BATCH"):
+        return False
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None else None
+    kernel = getattr(shell, "kernel", None)
+    return bool(getattr(kernel, "_allow_stdin", False))
+
+
+def png(fig, dpi: int = WIDGET_DPI) -> bytes:
+    """The figure as PNG bytes (this renders it: the canvas draw is part of a redraw's time)."""
+    buf = io.BytesIO()
+    # The fastest zlib level: a redraw's PNG is shown once, and level 6 costs it some 20 ms more.
+    fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None}, pil_kwargs={"compress_level": 1})
+    return buf.getvalue()
+
+
+class Panel:
+    """An explorer's sliders, its figure (a PNG image that each redraw replaces) and a message line
+    (the run's summary and the redraw time, or the ValueError of a value varp refuses).
+
+    `update(**values)` is what a slider does, callable from code as well: `panel.update(la=0.0)`
+    shows varp's message and keeps the figure and the values as they were.
+    """
+
+    def __init__(self, explorer: Explorer, dpi: int = WIDGET_DPI):
+        self.explorer, self.dpi = explorer, dpi
+        self.values = {}         # the sliders moved so far and their values
+        self.controls = {s.name: s.widget(explorer.defaults[s.name]) for s in explorer.sliders}
+        self.image = widgets.Image(format="png")
+        self.message = widgets.HTML()
+        for name, w in self.controls.items():
+            w.observe(lambda change, name=name: self.update(**{name: change["new"]}), names="value")
+        columns = [widgets.VBox(list(self.controls.values())[i::2]) for i in range(2)]
+        self.widget = widgets.VBox([widgets.HBox(columns), self.message, self.image])
+        self.update()
+
+    def update(self, **values) -> bool:
+        """Redraw with `values` on top of the sliders moved before; False (and varp's message shown)
+        when varp refuses them."""
+        wanted = {**self.values, **values}
+        start = time.perf_counter()
+        try:
+            fig = self.explorer.draw(**wanted)
+            self.image.value = png(fig, self.dpi)
+        except ValueError as err:
+            self.message.value = f"<span style='color:#b00'>not run: {html.escape(str(err))}</span>"
+            return False
+        self.values = wanted
+        self.message.value = (f"{html.escape(self.explorer.summary(*self.explorer.last))} "
+                              f"<span style='color:#888'>(redrawn in {time.perf_counter() - start:.2f} s)</span>")
+        return True
+
+    def _ipython_display_(self):
+        display(self.widget)
+
+
+def explore(explorer: Explorer, with_sliders: bool | None = None):
+    """Show `explorer`'s first figure, with sliders that redraw it when `with_sliders` (None:
+    `interactive()`). Returns the `Panel`, or None when only the figure is shown."""
+    if not (interactive() if with_sliders is None else with_sliders):
+        explorer.show()
+        return None
+    panel = Panel(explorer)
+    display(panel)
+    return panel

@@ -1,0 +1,106 @@
+"""M-VARP's explorer on the sphere (notebook 04): sliders for α, C_a, ℓ_a, C_r, ℓ_r and the start
+x(0) (latitude, longitude), redrawing the S² view (an orthographic projection) and the geodesic
+distances to the target and the nearest obstacle of one run of eq 52 (control field of eq 42) by
+varp's compiled loop (`varp.mvarp.compiled.trajectory`), in a fraction of a second.
+
+It starts from a panel of `data/sphere_experiments.csv`, so its first figure has the caption's
+values; any other column can be fixed at the start (`SphereExplorer("fig15d", mu=8)`). C_r and ℓ_r
+are the obstacles' repulsion (one value for all), or the target's in a panel without obstacles.
+v(0) keeps the panel's speed and its angle from the direction of the target when the start moves.
+
+>>> ex = SphereExplorer("fig20a")
+>>> ex.defaults["Cr"], ex.defaults["start_lon"]
+(4.0, 0.0)
+>>> ex.run(lr=-0.1)
+Traceback (most recent call last):
+...
+ValueError: lr (ℓ_r, the repulsive range, rad) must be > 0, got -0.1
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._checks import finite_real, nonnegative, positive
+from ..mvarp.compiled import trajectory
+from ..mvarp.metrics import distance_to, first_arrival
+from ..mvarp.setups import sphere_rows, sphere_setup
+from ..paths import DATA
+from ..tables import read_settings
+from . import panel as P
+from .figures import SphereCanvas
+
+SLIDERS = (
+    P.Slider("alpha", "α", 0.1, 8.0, 0.1, "α, the self-propelling magnitude", positive),
+    P.Slider("Ca", "C_a", 0.0, 20.0, 0.25, "C_a, the target's attractive magnitude", nonnegative),
+    P.Slider("la", "ℓ_a (rad)", 0.05, 1.5, 0.05, "ℓ_a, the target's attractive range, rad", positive),
+    P.Slider("Cr", "C_r", 0.0, 10.0, 0.1, "C_r, the repulsive magnitude", nonnegative),
+    P.Slider("lr", "ℓ_r (rad)", 0.01, 1.0, 0.01, "ℓ_r, the repulsive range, rad", positive),
+    P.Slider("start_lat", "start lat (°)", -90.0, 90.0, 1.0, "the start's latitude, degrees", finite_real),
+    P.Slider("start_lon", "start lon (°)", -180.0, 180.0, 1.0, "the start's longitude, degrees", finite_real),
+)
+# 'reaches' on S^2, drawn as the dotted line of the distance panel (data/metric_settings.csv).
+ARRIVAL_RADIUS = read_settings(DATA / "metric_settings.csv", "sphere")["arrival_radius"]
+
+
+class SphereExplorer(P.Explorer):
+    """One panel of `data/sphere_experiments.csv` and the values the sliders replace in it.
+
+    Parameters
+    ----------
+    panel : str
+        The row the explorer starts from ("fig17"): its values are the first figure's.
+    **fixed
+        Other columns fixed for every redraw (`mu=8`, `steps=3000`), checked as papermill overrides.
+    """
+
+    sliders = SLIDERS
+
+    def __init__(self, panel: str = "fig17", **fixed):
+        super().__init__()
+        self.panel, self.fixed = panel, dict(fixed)
+        self.rows = sphere_rows()               # read once: a redraw only builds a set-up
+        base = self.setup(self.fixed)           # checks the row and the fixed values now
+        if base.obstacles:   # several obstacles with different repulsions show the largest
+            Cr, lr = "Cr_O", "lr_O"
+            Cr0, lr0 = max(o.Cr for o in base.obstacles), max(o.lr for o in base.obstacles)
+        else:
+            Cr, lr, Cr0, lr0 = "Cr_T", "lr_T", base.target.Cr, base.target.lr
+        self.columns = {"alpha": "alpha", "Ca": "Ca_T", "la": "la_T", "Cr": Cr, "lr": lr,
+                        "start_lat": "x0_lat", "start_lon": "x0_lon"}
+        self.defaults = {"alpha": base.alpha, "Ca": base.target.Ca, "la": base.target.la, "Cr": Cr0,
+                         "lr": lr0, "start_lat": base.row["x0_lat"], "start_lon": base.row["x0_lon"]}
+
+    def setup(self, overrides: dict):
+        return sphere_setup(self.panel, overrides, rows=self.rows)
+
+    @staticmethod
+    def simulate(setup):
+        """Eq 52 under the control field of eq 42, by the compiled loop."""
+        return trajectory(setup)
+
+    def make_canvas(self):
+        return SphereCanvas(arrival_radius=ARRIVAL_RADIUS)
+
+    def title(self, setup) -> str:
+        return f"{self.panel}, {setup.steps} steps of h = {setup.h:g}"
+
+    @staticmethod
+    def summary(setup, run) -> str:
+        """The first step within ARRIVAL_RADIUS of the target, the distance left at the end and how
+        near it passes the obstacles (rounded, so that a batch run prints the same everywhere)."""
+        k = first_arrival(run, setup.target.position, ARRIVAL_RADIUS, setup.manifold)
+        d = distance_to(run, setup.target.position, setup.manifold)
+        text = (f"reaches the target (within {ARRIVAL_RADIUS:g} rad) at step {k}" if k is not None
+                else f"does not reach the target (within {ARRIVAL_RADIUS:g} rad) in {setup.steps} steps")
+        text += f"; distance at the end: {d[-1]:.2f} rad"
+        if setup.obstacles:
+            nearest = np.min([distance_to(run, o.position, setup.manifold) for o in setup.obstacles])
+            text += f"; nearest an obstacle: {nearest:.2f} rad"
+        return text
+
+
+def explore(panel: str = "fig17", with_sliders: bool | None = None, **fixed):
+    """Notebook 04's explorer: the figure of `panel`'s row and, at a live frontend, sliders for α,
+    C_a, ℓ_a, C_r, ℓ_r and the start that redraw it (`varp.explorers.panel.explore`)."""
+    return P.explore(SphereExplorer(panel, **fixed), with_sliders)
