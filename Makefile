@@ -4,7 +4,7 @@
 #   make figures    regenerate every figure through papermill (incremental, on every core)
 #   make test       unit tests and doctests of varp, then nbval over the notebooks
 #   make notebooks  re-execute the committed notebooks in place (refreshes the outputs nbval checks)
-#   make lab        open JupyterLab on the notebooks
+#   make lab        JupyterLab on the notebooks (and the explorers' sliders), at http://127.0.0.1:8888/lab
 #   make clean      remove what the build made (build/, caches; not .venv: see distclean)
 
 SHELL := /bin/bash
@@ -227,8 +227,16 @@ notebooks: $(STAMP)
 	  mv -f $$out $$nb; \
 	done
 
+# JupyterLab on this machine only, at LAB_PORT (jupyter prints the URL with its token to open). Its
+# kernels run without VARP_BATCH, so the explorers of notebooks 03-04 show their sliders and long
+# sweeps their progress bars. As root (a container, a classroom VM) JupyterLab refuses to start
+# unless told --allow-root.
+LAB_PORT ?= 8888
 lab: $(STAMP)
-	$(VENV)/bin/jupyter lab notebooks
+	@echo "==> JupyterLab on notebooks/: open http://127.0.0.1:$(LAB_PORT)/lab with the token in the URL" \
+	  "it prints below (Ctrl-C twice stops it)"
+	env -u VARP_BATCH $(VENV)/bin/jupyter lab notebooks --ServerApp.ip=127.0.0.1 --ServerApp.port=$(LAB_PORT) \
+	  --ServerApp.open_browser=False $$([[ $$(id -u) == 0 ]] && echo --allow-root)
 
 clean:
 	rm -rf build .pytest_cache .hypothesis

@@ -19,6 +19,8 @@ The package has one folder per part of the paper, each with the same rooms:
                  every claim over what the paper leaves unstated (notebook 07)
     fleets/      beyond the paper: fleets under section 2.2's multi-vehicle rule (notebook 08); the
                  models are kelly/fleet.py and mvarp/fleet.py
+    explorers/   for teachers: sliders that re-run an experiment of notebooks 03-04 with other values
+                 (no model of its own: the set-ups and compiled runs of kelly/ and mvarp/)
 
 and, shared by all of them:
 
