@@ -54,18 +54,17 @@ class KellyCanvas:
         self.plan.set_aspect("equal")
         self.plan.set_xlabel("x (m)")
         self.plan.set_ylabel("y (m)")
-        self.plan.legend(loc="lower right", fontsize=8)
+        # Titles and labels name what legends would (a legend costs a fifth of a redraw).
+        self.plan.set_title("● start   ★ target   ✕ obstacle, its ℓ_r dashed", fontsize=9)
         (self.FR,) = self.fans.plot([], [], color="tab:orange", lw=0.9, label="F_R")
         (self.FL,) = self.fans.plot([], [], color="tab:green", lw=0.9, label="F_L")
         self.fans.axhline(0, color="0.6", lw=0.6)
         self.fans.set_xlabel("t (s)")
-        self.fans.set_ylabel("fan thrust (N)")
+        self.fans.set_ylabel("fan thrust (N): F_R orange, F_L green")
         self.fans.grid(True, lw=0.3)
         self.dist_axes = self.fans.twinx()
         (self.distance,) = self.dist_axes.plot([], [], color="k", lw=0.8, ls="--", label="distance to target")
-        self.dist_axes.set_ylabel("distance to target (m)")
-        lines = [self.FR, self.FL, self.distance]
-        self.fans.legend(lines, [line.get_label() for line in lines], loc="upper right", fontsize=8)
+        self.dist_axes.set_ylabel("distance to target (m), dashed")
 
     def update(self, setup, run, title: str) -> None:
         """Redraw for the set-up `setup` (a `KellySetup`) and its run (columns t x y FR FL)."""

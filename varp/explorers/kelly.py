@@ -102,5 +102,8 @@ class KellyExplorer(P.Explorer):
 
 def explore(experiment: str = "fig03", with_sliders: bool | None = None, **fixed):
     """Notebook 03's explorer: the figure of `experiment`'s row and, at a live frontend, sliders for
-    α, C_a, ℓ_a, C_r, ℓ_r and the start that redraw it (`varp.explorers.panel.explore`)."""
+    α, C_a, ℓ_a, C_r, ℓ_r and the start that redraw it (`varp.explorers.panel.explore`).
+
+    `with_sliders` True or False forces the choice (None: `varp.explorers.panel.interactive()`: sliders
+    at a frontend that runs the kernel with stdin on, as JupyterLab does); `fixed` as in the class."""
     return P.explore(KellyExplorer(experiment, **fixed), with_sliders)

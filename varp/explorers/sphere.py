@@ -102,5 +102,8 @@ class SphereExplorer(P.Explorer):
 
 def explore(panel: str = "fig17", with_sliders: bool | None = None, **fixed):
     """Notebook 04's explorer: the figure of `panel`'s row and, at a live frontend, sliders for α,
-    C_a, ℓ_a, C_r, ℓ_r and the start that redraw it (`varp.explorers.panel.explore`)."""
+    C_a, ℓ_a, C_r, ℓ_r and the start that redraw it (`varp.explorers.panel.explore`).
+
+    `with_sliders` True or False forces the choice (None: `varp.explorers.panel.interactive()`: sliders
+    at a frontend that runs the kernel with stdin on, as JupyterLab does); `fixed` as in the class."""
     return P.explore(SphereExplorer(panel, **fixed), with_sliders)
