@@ -7,8 +7,10 @@ Each explorer is built headless (matplotlib's Agg canvas) and drawn once (which 
 cache); then each slider is set to several values across its range, one change at a time from the
 row's values, and each redraw is timed as the widget does it: the run of varp's compiled loop, the
 update of the figure's artists, the Agg draw and the PNG the panel shows. `run` is the share of the
-simulation alone. A redraw meets the brief when its slowest time is under 0.3 s. The machine's load
-average is printed: on a shared machine, a load above the number of cores makes every time longer.
+simulation alone, `cpu` the slowest redraw's CPU time (what it costs this process, less sensitive to
+other processes than the wall time). A slider meets the brief when its slowest wall time is under
+0.3 s. The machine's load average is printed: on a shared machine, a load above the number of cores
+makes every time longer (at a load of 5.6 on two cores the Kelly redraws took 0.3-0.5 s).
 """
 
 from __future__ import annotations
@@ -34,11 +36,11 @@ def slider_values(slider, n: int) -> list:
 
 
 def time_redraws(explorer, n: int) -> list:
-    """(slider, median s, max s, run median s, values refused) for every slider of `explorer`."""
+    """(slider, median s, max s, run median s, max CPU s, values refused) for every slider of `explorer`."""
     png(explorer.draw())                                   # warm-up: numba cache, fonts
     rows = []
     for s in explorer.sliders:
-        total, run, refused = [], [], 0
+        total, run, cpu, refused = [], [], [], 0
         for value in slider_values(s, n):
             start = time.perf_counter()
             try:
@@ -46,12 +48,13 @@ def time_redraws(explorer, n: int) -> list:
             except ValueError:                             # e.g. a start on an obstacle
                 refused += 1
                 continue
-            mid = time.perf_counter()
+            mid, cpu_start = time.perf_counter(), time.process_time()
             png(explorer.draw(**{s.name: value}))
             end = time.perf_counter()
+            cpu.append(time.process_time() - cpu_start)
             run.append(mid - start)
             total.append(end - mid)                        # draw() runs the simulation again
-        rows.append((s.name, statistics.median(total), max(total), statistics.median(run), refused))
+        rows.append((s.name, statistics.median(total), max(total), statistics.median(run), max(cpu), refused))
     return rows
 
 
@@ -69,10 +72,11 @@ def main(argv=None):
                            ("S^2, fig17 (1,000 steps)", SphereExplorer("fig17")),
                            ("S^2, fig20a (3,000 steps, 4 sources)", SphereExplorer("fig20a"))):
         print(f"  {name}")
-        print(f"    {'slider':<10} {'median':>7} {'max':>7} {'run':>7}  meets {LIMIT} s")
-        for slider, median, most, run, refused in time_redraws(explorer, args.values):
+        print(f"    {'slider':<10} {'median':>7} {'max':>7} {'run':>7} {'cpu':>7}  meets {LIMIT} s")
+        for slider, median, most, run, cpu, refused in time_redraws(explorer, args.values):
             note = f"  ({refused} refused by varp)" if refused else ""
-            print(f"    {slider:<10} {median:7.3f} {most:7.3f} {run:7.3f}  {'yes' if most < LIMIT else 'NO'}{note}")
+            print(f"    {slider:<10} {median:7.3f} {most:7.3f} {run:7.3f} {cpu:7.3f}  "
+                  f"{'yes' if most < LIMIT else 'NO'}{note}")
             worst = max(worst, most)
     print(f"slowest redraw {worst:.3f} s: {'meets' if worst < LIMIT else 'DOES NOT meet'} the {LIMIT} s limit")
 
