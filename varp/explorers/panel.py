@@ -156,8 +156,10 @@ class Panel:
         self.message = widgets.HTML()
         for name, w in self.controls.items():
             w.observe(lambda change, name=name: self.update(**{name: change["new"]}), names="value")
-        columns = [widgets.VBox(list(self.controls.values())[i::2]) for i in range(2)]
-        self.widget = widgets.VBox([widgets.HBox(columns), self.message, self.image])
+        # Rows: α alone, then pairs in the sliders' order (C_a ℓ_a, C_r ℓ_r, the start's two).
+        w = list(self.controls.values())
+        rows = [widgets.HBox(w[:1])] + [widgets.HBox(w[i:i + 2]) for i in range(1, len(w), 2)]
+        self.widget = widgets.VBox([*rows, self.message, self.image])
         self.update()
 
     def update(self, **values) -> bool:
