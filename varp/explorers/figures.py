@@ -13,14 +13,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from matplotlib import colors
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from matplotlib.ticker import MaxNLocator
 
+from ..figures import potential_scale, styled
 from ..kelly.metrics import distance_to as plane_distance
 from ..kelly.metrics import plot_extent
+from ..mvarp.figures import view_frame, visible_half
 from ..mvarp.metrics import distance_to, positions
 from ..mvarp.model import potential as sphere_potential
 from ..potentials import potential
@@ -35,10 +36,12 @@ def _few_ticks(*axes) -> None:
         ax.yaxis.set_major_locator(MaxNLocator(5, steps=[1, 2, 5, 10]))
 
 
-def _clim(V) -> tuple:
-    """A colour range clipped to the 1-99 % of V, so that the pit and the spikes do not wash out the rest."""
-    lo, hi = np.nanpercentile(V, [1, 99])
-    return (float(lo), float(hi) if hi > lo else float(lo) + 1.0)
+def _colour(image, V) -> None:
+    """The report's colour scale of a potential (`varp.figures.potential_scale`): blue pit, brown
+    spikes, the far field (V -> 0) white."""
+    cmap, norm = potential_scale(V[np.isfinite(V)], centre=0.0)
+    image.set_cmap(cmap)
+    image.set_norm(norm)
 
 
 class KellyCanvas:
@@ -46,6 +49,7 @@ class KellyCanvas:
     the target and the obstacles with their repulsive range ℓ_r dashed; (right) F_R(t), F_L(t) and
     the distance to the target."""
 
+    @styled
     def __init__(self, grid: int = 90):
         self.grid = grid
         self.figure = fig = Figure(figsize=(11, 4.4))
@@ -53,7 +57,7 @@ class KellyCanvas:
         fig.subplots_adjust(left=0.06, right=0.93, bottom=0.12, top=0.88, wspace=0.25)
         self.title = fig.suptitle("", fontsize=11)
         self.plan, self.fans = fig.subplots(1, 2, width_ratios=[1, 1.3])
-        self.V = self.plan.imshow(np.zeros((2, 2)), origin="lower", cmap="Blues_r", interpolation="bilinear")
+        self.V = self.plan.imshow(np.zeros((2, 2)), origin="lower", interpolation="bilinear")
         (self.path,) = self.plan.plot([], [], color=PATH, lw=1.2, label="trajectory")
         (self.start,) = self.plan.plot([], [], "ko", ms=5, label="start")
         (self.target,) = self.plan.plot([], [], "*", color=TARGET, ms=14, label="target")
@@ -82,7 +86,7 @@ class KellyCanvas:
         V = potential(setup.sources, np.stack([X, Y], axis=-1))
         self.V.set_data(V)
         self.V.set_extent(extent)
-        self.V.set_clim(*_clim(V))
+        _colour(self.V, V)
         x, y, t = run["x"].to_numpy(), run["y"].to_numpy(), run["t"].to_numpy()
         self.path.set_data(x, y)
         self.start.set_data([setup.start[0]], [setup.start[1]])
@@ -110,6 +114,7 @@ class SphereCanvas:
     (solid on the near side, faint behind), the start, the target and the obstacles; (right) the
     geodesic distances to the target and the nearest obstacle against the step."""
 
+    @styled
     def __init__(self, arrival_radius: float | None = None, grid: int = 160):
         self.grid = grid
         self.figure = fig = Figure(figsize=(9.5, 4.4))
@@ -117,8 +122,7 @@ class SphereCanvas:
         fig.subplots_adjust(left=0.02, right=0.97, bottom=0.12, top=0.88, wspace=0.15)
         self.title = fig.suptitle("", fontsize=11)
         self.globe, self.dist = fig.subplots(1, 2, width_ratios=[1, 1.3])
-        self.V = self.globe.imshow(np.zeros((2, 2)), origin="lower", extent=(-1, 1, -1, 1), cmap="Blues_r",
-                                   norm=colors.PowerNorm(0.4, 0.0, 1.0, clip=True), interpolation="bilinear")
+        self.V = self.globe.imshow(np.zeros((2, 2)), extent=(-1, 1, -1, 1), interpolation="bilinear")
         self.globe.add_patch(Circle((0, 0), 1.0, fill=False, color="0.3", lw=0.8))
         (self.graticule,) = self.globe.plot([], [], color="0.55", lw=0.35)
         (self.path_behind,) = self.globe.plot([], [], color=PATH, lw=0.8, alpha=0.3)
@@ -147,21 +151,15 @@ class SphereCanvas:
         the start and the target, north up (so the view moves only when the start does)."""
         q, x0 = np.asarray(setup.target.position), np.asarray(setup.x0)
         w = q + x0
-        w = w / np.linalg.norm(w) if np.linalg.norm(w) > 1e-6 else q
-        up = np.array([0.0, 0.0, 1.0]) - w[2] * w
-        up = up / np.linalg.norm(up) if np.linalg.norm(up) > 1e-6 else np.cross(w, [0.0, 1.0, 0.0])
-        return np.stack([np.cross(up, w), up, w])
+        return view_frame(w if np.linalg.norm(w) > 1e-6 else q)
 
     def _background(self, setup, frame) -> None:
-        s = np.linspace(-1.0, 1.0, self.grid)
-        U, W = np.meshgrid(s, s)
-        inside = U ** 2 + W ** 2 < 1.0
-        depth = np.sqrt(np.where(inside, 1.0 - U ** 2 - W ** 2, 0.0))
-        points = np.stack([U, W, depth], axis=-1)[inside] @ frame    # screen -> ambient R^3
-        V = np.full(U.shape, np.nan)
-        V[inside] = sphere_potential(setup.manifold, setup.sources, points)
+        P, _ = visible_half(frame, self.grid)
+        inside = ~np.isnan(P[..., 0])
+        V = np.full(inside.shape, np.nan)
+        V[inside] = sphere_potential(setup.manifold, setup.sources, P[inside])
         self.V.set_data(V)
-        self.V.set_clim(*_clim(V[inside]))
+        _colour(self.V, V)
 
     def _graticule(self, frame) -> None:
         t = np.radians(np.arange(-180.0, 181.0, 2.0))

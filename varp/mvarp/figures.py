@@ -49,7 +49,7 @@ def view_frame(view) -> np.ndarray:
     return np.stack([e1, np.cross(w, e1), w])
 
 
-def _visible_half(frame, n: int = PIXELS):
+def visible_half(frame, n: int = PIXELS):
     """The points of S^2 behind each pixel of an n x n image of the visible half (NaN outside)."""
     u = np.linspace(-1.0, 1.0, n)
     U, W = np.meshgrid(u, u[::-1])
@@ -88,7 +88,7 @@ def sphere_panel(ax, run, setup, title: str = ""):
     """Draw one panel: the potential as colour on the visible half of S^2, the path (its far half
     faint), the start, the target and the obstacles. Returns the image (for a colour bar)."""
     frame = view_frame(view_direction(run, setup))
-    P, depth = _visible_half(frame)
+    P, depth = visible_half(frame)
     inside = ~np.isnan(P[..., 0])
     V = np.full(depth.shape, np.nan)
     V[inside] = potential(setup.manifold, setup.sources, P[inside])
