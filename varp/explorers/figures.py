@@ -75,6 +75,7 @@ class KellyCanvas:
         self.fans.set_ylabel("fan thrust (N): F_R orange, F_L green")
         self.fans.grid(True, lw=0.3)
         self.dist_axes = self.fans.twinx()
+        self.dist_axes.spines["right"].set_visible(True)   # the report's style hides right spines
         (self.distance,) = self.dist_axes.plot([], [], color="k", lw=0.8, ls="--", label="distance to target")
         self.dist_axes.set_ylabel("distance to target (m), dashed")
         _few_ticks(self.plan, self.fans, self.dist_axes)
