@@ -1,0 +1,357 @@
+"""The generated pages of the web edition, as MyST markdown, from `data/`, `figures/` and `notebooks/`.
+
+Nothing here needs Sphinx: every function returns text (or the records a page is made of), so the
+pages can be checked without a build (tests/test_web.py). `varp.web.site` writes them out.
+
+    gallery_entries()   Figures 2-20: our PNG, the paper's caption, our verdicts and their support,
+                        the notebook section and the data rows behind each
+    claims_records()    every claim of every data/*_claims.csv, with its verdict and support
+    index_page(), gallery_page(), claims_page(), table_page(), tables_index_page()
+
+Links between generated pages are plain relative HTML links (``tables/kelly_experiments.html#row-fig02``),
+checked by the browser test; headings of the notebooks are addressed by the ids docutils gives them.
+"""
+
+from __future__ import annotations
+
+import csv
+import html
+import json
+import re
+from collections import Counter
+from pathlib import Path
+
+from docutils.nodes import make_id
+
+from ..claims import read_claims, read_kinds
+from ..paths import DATA, FIGURES, ROOT
+
+NOTEBOOKS = ROOT / "notebooks"
+REFERENCE = ("L. Bigelli, F. Polenta, S. Fiori, *Virtual Attractive-Repulsive Potentials Control Theory: "
+             "A Review and an Extension to Riemannian Manifolds*, Symmetry **14**(2), 257 (2022)")
+DOI = "10.3390/sym14020257"
+PAPER_FIGURES = tuple(f"fig{n:02d}" for n in range(2, 21))
+#: The tables whose rows make the paper's figures, and the notebook that runs them.
+EXPERIMENT_TABLES = {"kelly_experiments": "03_kelly_experiments", "sphere_experiments": "04_sphere_mvarp"}
+#: A claims table's model in data/claim_kinds.csv, where it is not the table's own name.
+CLAIM_MODELS = {"attitude": "so3", "corridor": "kelly"}
+#: The notebook that judges each claims table.
+CLAIM_NOTEBOOKS = {"kelly": "03", "sphere": "04", "swarm": "01", "fleet": "08", "sphere_fleet": "08",
+                   "attitude": "09", "energy": "09", "corridor": "06"}
+VERDICT_ORDER = ("holds", "fails", "inconclusive", "holds by construction", "fails by construction")
+
+
+def read_rows(path) -> list[dict]:
+    """The rows of a CSV table of data/ (lines starting with '#' are comments), as dicts of stripped text.
+
+    >>> read_rows(DATA / "captions.csv")[0]["figure"]
+    'fig02'
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{path}: no such table")
+    with path.open(newline="") as fh:
+        return [{k: (v or "").strip() for k, v in row.items()}
+                for row in csv.DictReader(line for line in fh if not line.lstrip().startswith("#"))]
+
+
+def comments(path) -> str:
+    """The '#' comment lines at the top of a data/ table, joined (a table's own description)."""
+    lines = []
+    for line in Path(path).read_text().splitlines():
+        if not line.lstrip().startswith("#"):
+            break
+        lines.append(line.lstrip()[1:].strip())
+    return " ".join(lines)
+
+
+def captions(data=DATA) -> dict:
+    """{figure id: the paper's caption} from data/captions.csv, which must hold exactly Figures 2-20."""
+    rows = read_rows(Path(data) / "captions.csv")
+    found = {r["figure"]: r["caption"] for r in rows}
+    missing = [f for f in PAPER_FIGURES if not found.get(f)]
+    if missing or len(found) != len(rows):
+        raise ValueError(f"{Path(data) / 'captions.csv'}: captions missing for {missing}, or a figure twice")
+    return found
+
+
+def support_of(data=DATA) -> dict:
+    """{(experiment, claim): 'share [ci_low, ci_high], typical'} from data/claim_support.csv."""
+    return {(r["experiment"], r["claim"]): f"{float(r['holds_fraction']):.2f} [{float(r['ci_low']):.2f}, "
+            f"{float(r['ci_high']):.2f}]" + (f", {r['typical']}" if r["typical"] not in ("", "-") else "")
+            for r in read_rows(Path(data) / "claim_support.csv")}
+
+
+def claims_records(data=DATA) -> list[dict]:
+    """Every claim of every data/*_claims.csv: table, row number, experiment, claim, kind, verdict
+    (with 'by construction' for a kind of that class), support (or ''), why, the notebook that judges it.
+
+    >>> records = claims_records()
+    >>> sorted({r["verdict"] for r in records})[:2], records[0]["table"]
+    (['fails', 'holds'], 'attitude')
+    """
+    data = Path(data)
+    kinds, support, out = read_kinds(data / "claim_kinds.csv"), support_of(data), []
+    tables = sorted(data.glob("*_claims.csv"))
+    if not tables:
+        raise ValueError(f"{data}: no *_claims.csv tables")
+    for path in tables:
+        table = path.name.removesuffix("_claims.csv")
+        if table not in CLAIM_NOTEBOOKS:
+            raise ValueError(f"{path}: no notebook is known for this claims table (add it to CLAIM_NOTEBOOKS)")
+        for n, c in enumerate(read_claims(path, CLAIM_MODELS.get(table, table), kinds), start=1):
+            verdict = c["expected"] + (" by construction" if c["cls"] == "construction" else "")
+            out.append(dict(table=table, row=n, id=f"claim-{table}-{n}", experiment=c["experiment"],
+                            claim=c["claim"], kind=c["kind"], verdict=verdict,
+                            support=support.get((c["experiment"], c["claim"]), ""), why=c["why"],
+                            notebook=CLAIM_NOTEBOOKS[table]))
+    return out
+
+
+def verdict_summary(records: list[dict]) -> str:
+    """'3 hold, 1 fails' for a list of claims (verdicts in a fixed order).
+
+    >>> verdict_summary([{"verdict": "fails"}, {"verdict": "holds"}, {"verdict": "holds"}])
+    '2 hold, 1 fails'
+    >>> verdict_summary([{"verdict": "fails"}, {"verdict": "fails"}])
+    '2 fail'
+    """
+    counts = Counter(r["verdict"] for r in records)
+    words = {"holds": "hold", "fails": "fail", "holds by construction": "hold by construction",
+             "fails by construction": "fail by construction"}
+    parts = [f"{counts[v]} {words.get(v, v) if counts[v] > 1 else v}" for v in VERDICT_ORDER if counts[v]]
+    return ", ".join(parts + [f"{n} {v}" for v, n in sorted(counts.items()) if v not in VERDICT_ORDER])
+
+
+def notebook_sections(notebook) -> list[tuple[str, str]]:
+    """(heading text, its HTML id) of every markdown heading of a notebook, in order."""
+    cells = json.loads(Path(notebook).read_text())["cells"]
+    out = []
+    for cell in cells:
+        if cell["cell_type"] == "markdown":
+            for line in "".join(cell["source"]).splitlines():
+                m = re.match(r"#{1,6}\s+(.*\S)", line)
+                if m:
+                    out.append((m.group(1), make_id(m.group(1))))
+    return out
+
+
+def figure_section(notebook, number: int) -> tuple[str, str]:
+    """The heading of `notebook` that covers Figure `number` ('Figure 15 — ...' or 'Figures 11–14 — ...')."""
+    for text, anchor in notebook_sections(notebook):
+        m = re.match(r"Figures?\s+(\d+)(?:\s*[–-]\s*(\d+))?\b", text)
+        if m and int(m.group(1)) <= number <= int(m.group(2) or m.group(1)):
+            return text, anchor
+    raise ValueError(f"{notebook}: no heading covers Figure {number}")
+
+
+def own_experiment(figure: str, experiment: str) -> bool:
+    """True for a figure's own row or panel ('fig15' and 'fig15a' of 'fig15'), not for a variant of ours.
+
+    >>> [own_experiment("fig15", e) for e in ("fig15", "fig15c", "fig15_core", "fig150")]
+    [True, True, False, False]
+    """
+    return re.fullmatch(re.escape(figure) + r"[a-z]?", experiment) is not None
+
+
+def gallery_entries(data=DATA, figures=FIGURES, notebooks=NOTEBOOKS) -> list[dict]:
+    """One record per figure of Figures 2-20: id, number, png path, caption, the table and notebook that
+    make it, its data rows, the notebook section, its claims (and our variants' claims), verdict summary.
+
+    >>> entries = gallery_entries()
+    >>> [e["id"] for e in entries] == list(PAPER_FIGURES), entries[0]["notebook"], entries[-1]["rows"]
+    (True, '03_kelly_experiments', ['fig20a', 'fig20b', 'fig20c', 'fig20d'])
+    """
+    data, figures, notebooks = Path(data), Path(figures), Path(notebooks)
+    caption, records = captions(data), claims_records(data)
+    tables = {name: [r[next(iter(r))] for r in read_rows(data / f"{name}.csv")] for name in EXPERIMENT_TABLES}
+    out = []
+    for fig in PAPER_FIGURES:
+        png = figures / f"{fig}.png"
+        if not png.is_file():
+            raise ValueError(f"{png}: the figure is missing (make figures makes it)")
+        found = [(name, [i for i in ids if own_experiment(fig, i)]) for name, ids in tables.items()]
+        found = [(name, rows) for name, rows in found if rows]
+        if len(found) != 1:
+            raise ValueError(f"{fig}: expected its rows in exactly one of {sorted(tables)}, found {found}")
+        table, rows = found[0]
+        notebook = EXPERIMENT_TABLES[table]
+        section, anchor = figure_section(notebooks / f"{notebook}.ipynb", int(fig[3:]))
+        claims = [r for r in records if r["table"] == table.removesuffix("_experiments")]
+        own = [r for r in claims if own_experiment(fig, r["experiment"])]
+        variants = [r for r in claims if r["experiment"].startswith(fig + "_")]
+        out.append(dict(id=fig, number=int(fig[3:]), png=png, caption=caption[fig], table=table,
+                        rows=rows, notebook=notebook, section=section, anchor=anchor, claims=own,
+                        variants=variants, summary=verdict_summary(own) or "no claims"))
+    return out
+
+
+# ---------------------------------------------------------------- markdown and HTML helpers
+
+def md_escape(text: str) -> str:
+    """Plain text made safe for MyST markdown: every markup character backslash-escaped.
+
+    >>> md_escape("C_a * 2 | $x$")
+    'C\\\\_a \\\\* 2 \\\\| \\\\$x\\\\$'
+    """
+    return re.sub(r"([\\`*_{}\[\]<>()#+!|$~:])", r"\\\1", text)
+
+
+def link(href: str, text: str) -> str:
+    """An inline HTML link (raw in MyST, so the href stays exactly as written)."""
+    return f'<a href="{html.escape(href)}">{html.escape(text)}</a>'
+
+
+def html_id(value: str) -> str:
+    """A string made into an HTML id: letters, digits, '-' and '_' kept, anything else '-'.
+
+    >>> html_id("fig15a"), html_id("a b/c")
+    ('fig15a', 'a-b-c')
+    """
+    return re.sub(r"[^A-Za-z0-9_-]", "-", value) or "-"
+
+
+def raw_html(body: str) -> str:
+    """A MyST raw-HTML block."""
+    return f"```{{raw}} html\n{body}\n```\n"
+
+
+def html_table(columns: list, rows: list[list], row_ids: list | None = None, table_id: str = "",
+               css: str = "") -> str:
+    """A plain HTML table; cells are escaped text, or HTML when given as ('html', markup)."""
+    def cell(value):
+        return value[1] if isinstance(value, tuple) else html.escape(str(value))
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
+    body = "\n".join(
+        f"<tr{f' id={chr(34)}{row_ids[i]}{chr(34)}' if row_ids else ''}>"
+        + "".join(f"<td>{cell(v)}</td>" for v in row) + "</tr>" for i, row in enumerate(rows))
+    attrs = (f' id="{table_id}"' if table_id else "") + (f' class="{css}"' if css else "")
+    return f"<table{attrs}>\n<thead><tr>{head}</tr></thead>\n<tbody>\n{body}\n</tbody>\n</table>"
+
+
+# ---------------------------------------------------------------- pages
+
+def index_page(notebooks=NOTEBOOKS) -> str:
+    """The index: the paper's reference, what the site holds, and the chapters (the notebooks)."""
+    chapters = sorted(Path(notebooks).glob("*.ipynb"))
+    if not chapters:
+        raise ValueError(f"{notebooks}: no notebooks")
+    titles = [notebook_sections(nb)[0][0] for nb in chapters]
+    lines = ["# varp-report: the web edition", "",
+             f"A reproducible report of {REFERENCE}, doi:{link('https://doi.org/' + DOI, DOI)}.", "",
+             "Every figure of the paper is re-made from the caption's parameters, and every claim the paper makes "
+             "about a figure is checked. The chapters below are the project's notebooks, shown as committed "
+             "(with the outputs the tests check; nothing is re-run to build this site).", "",
+             f"- {link('gallery.html', 'The gallery')}: Figures 2–20 beside the paper's captions and our verdicts",
+             f"- {link('claims.html', 'The claims')}: every claim with its verdict and support, to filter and sort",
+             f"- {link('tables/index.html', 'The data tables')}: every table of `data/`, one row per experiment",
+             "", "## Chapters", ""]
+    lines += [f"{n}. {link('notebooks/' + nb.stem + '.html', md_title(t))}"
+              for n, (nb, t) in enumerate(zip(chapters, titles), start=1)]
+    lines += ["", "```{toctree}", ":hidden:", ":caption: Chapters", ""]
+    lines += [f"notebooks/{nb.stem}" for nb in chapters]
+    lines += ["```", "", "```{toctree}", ":hidden:", ":caption: The results", "", "gallery", "claims",
+              "tables/index", "```", ""]
+    return "\n".join(lines)
+
+
+def md_title(text: str) -> str:
+    """A notebook heading as link text: markdown code marks dropped."""
+    return text.replace("`", "")
+
+
+def gallery_page(entries: list[dict]) -> str:
+    """The gallery: each figure beside the paper's caption, our verdicts (with support) and its sources."""
+    lines = ["# Gallery: Figures 2–20", "",
+             "Each of the paper's Figures 2–20 as we re-make it, beside the paper's caption (quoted word for word, "
+             "`data/captions.csv`), our verdicts on the paper's claims about it, each with its support: the share of "
+             "200 draws of the values the paper leaves unstated in which the claim holds, with a 95 % interval "
+             f"({link('tables/claim_support.html', 'claim_support.csv')}). "
+             f"Every claim, with the reason for its reading, is on {link('claims.html', 'the claims page')}.", ""]
+    for e in entries:
+        rows = ", ".join(link(f"tables/{e['table']}.html#row-{html_id(r)}", r) for r in e["rows"])
+        lines += [f"({e['id']})=", f"## Figure {e['number']}", "", "::::{container} gallery-item", "",
+                  ":::{container} gallery-figure",
+                  f"```{{image}} figures/{e['png'].name}", f":alt: Figure {e['number']}, as we re-make it",
+                  "```", ":::", "", ":::{container} gallery-text",
+                  f"**The paper's caption.** {e['caption']}", "",
+                  f"**Our verdicts:** <span class=\"verdict-summary\">{html.escape(e['summary'])}</span>", ""]
+        if e["claims"]:
+            lines += [raw_html(claims_mini_table(e["claims"])), ""]
+        if e["variants"]:
+            lines += ["Our variants of it: " + "; ".join(
+                f"{html.escape(v)} ({verdict_summary([r for r in e['variants'] if r['experiment'] == v])})"
+                for v in dict.fromkeys(r["experiment"] for r in e["variants"])) + ".", ""]
+        lines += ["**Where it is made:** "
+                  + link(f"notebooks/{e['notebook']}.html#{e['anchor']}",
+                         f"notebook {e['notebook'][:2]}, § {md_title(e['section'])}")
+                  + f"; data row{'s' if len(e['rows']) > 1 else ''} {rows} of `data/{e['table']}.csv`.",
+                  ":::", "", "::::", ""]
+    return "\n".join(lines)
+
+
+def claims_mini_table(claims: list[dict]) -> str:
+    """A figure's claims in the gallery: claim (linked to the claims page), verdict, support."""
+    rows = [[("html", link(f"claims.html#{c['id']}", c["claim"])),
+             ("html", f'<span class="verdict verdict-{html_id(c["verdict"])}">{html.escape(c["verdict"])}</span>'),
+             c["support"] or "–"] for c in claims]
+    return html_table(["claim", "verdict", "support [95 % CI]"], rows, css="gallery-claims")
+
+
+CLAIM_COLUMNS = ("table", "experiment", "claim", "kind", "verdict", "support [95 % CI]", "why")
+
+
+def claims_page(records: list[dict]) -> str:
+    """The claims page: one table of every claim, with a filter box and sortable columns (static/claims.js)."""
+    counts = verdict_summary(records)
+    rows = [[("html", link(f"notebooks/{notebook_file(r['notebook'])}.html", r["table"])),
+             ("html", link(f"tables/{r['table']}_claims.html#row-{r['row']}", r["experiment"])),
+             r["claim"], r["kind"],
+             ("html", f'<span class="verdict verdict-{html_id(r["verdict"])}">{html.escape(r["verdict"])}</span>'),
+             r["support"] or "–", r["why"]] for r in records]
+    controls = ('<p class="claims-controls"><label for="claims-filter">Filter: </label>'
+                '<input id="claims-filter" type="search" placeholder="a word: fails, fig08, reaches ..." '
+                'autocomplete="off"> <span id="claims-count"></span></p>')
+    return "\n".join([
+        "# The claims", "",
+        f"All {len(records)} claims of the report ({counts}): the paper's claims about its figures and models, "
+        "and ours beyond the paper (fleets, SO(3), energy, the corridor), one row per row of a "
+        "`data/*_claims.csv` table. A verdict is our run's; the support, where the study of notebook 07 "
+        "measured it, is the share of draws of the unstated values in which the claim holds. "
+        "Type into the box to keep the rows that contain the text; click a column's header to sort by it.", "",
+        raw_html(controls + "\n" + html_table(list(CLAIM_COLUMNS), rows, [r["id"] for r in records],
+                                              table_id="claims", css="claims-table sortable")), ""])
+
+
+def notebook_file(number: str, notebooks=NOTEBOOKS) -> str:
+    """The notebook whose name starts with `number` ('03' -> '03_kelly_experiments')."""
+    found = sorted(p.stem for p in Path(notebooks).glob(f"{number}_*.ipynb"))
+    if len(found) != 1:
+        raise ValueError(f"{notebooks}: expected one notebook numbered {number}, found {found}")
+    return found[0]
+
+
+def table_page(path) -> str:
+    """One data table as a page: its description (its '#' lines) and its rows, each with an anchor:
+    ``row-<id>`` when the first column's values are distinct, else ``row-<n>`` (n counts from 1)."""
+    path = Path(path)
+    rows = read_rows(path)
+    if not rows:
+        raise ValueError(f"{path}: the table has no rows")
+    columns = list(rows[0])
+    firsts = [r[columns[0]] for r in rows]
+    ids = ([f"row-{html_id(v)}" for v in firsts] if len(set(firsts)) == len(firsts) and all(firsts)
+           else [f"row-{n}" for n in range(1, len(rows) + 1)])
+    about = comments(path)
+    return "\n".join([f"# {path.name}", "", md_escape(about) if about else f"The table `data/{path.name}`.", "",
+                      f"{len(rows)} rows; each row has an anchor (`#{ids[0]}`, ...).", "",
+                      raw_html(html_table(columns, [[r[c] for c in columns] for r in rows], ids,
+                                          css="data-table")), ""])
+
+
+def tables_index_page(paths: list) -> str:
+    """The list of the data tables, each linked to its page."""
+    names = [Path(p).stem for p in paths]
+    return "\n".join(["# The data tables", "", "Every table of `data/`, as committed:", ""]
+                     + [f"- {link(n + '.html', n + '.csv')}" for n in names]
+                     + ["", "```{toctree}", ":hidden:", ""] + names + ["```", ""])
