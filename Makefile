@@ -3,6 +3,9 @@
 #   make setup      build .venv from environment.txt (once; a stamp makes a second run a no-op)
 #   make figures    regenerate every figure through papermill (incremental, on every core)
 #   make test       unit tests and doctests of varp, then nbval over the notebooks
+#   make html       the web edition: a static site of the notebooks, the gallery of Figures 2-20, the
+#                   claims and the tables, in build/html (sources laid out in build/site-src)
+#   make test-html  build the web edition, then open every page in headless Chromium (tests/browser)
 #   make notebooks  re-execute the committed notebooks in place (refreshes the outputs nbval checks)
 #   make lab        open JupyterLab on the notebooks
 #   make clean      remove what the build made (build/, caches; not .venv: see distclean)
@@ -29,7 +32,7 @@ export NPY_DISABLE_CPU_FEATURES := X86_V4 AVX512_ICL AVX512_SPR
 # Notebooks run by make (figures, tests) show no progress bars.
 export VARP_BATCH := 1
 
-.PHONY: all setup figures all-figures test notebooks lab clean distclean
+.PHONY: all setup figures all-figures test html test-html notebooks lab clean distclean
 all: figures
 
 # ---------------------------------------------------------------- environment
@@ -210,8 +213,18 @@ $(MAPS_FIGS) &: $(MAPS_NB) $(MAPS_SRC) | $(STAMP)
 
 # ---------------------------------------------------------------- tests
 test: $(STAMP)
-	$(PY) -m pytest -p no:cacheprovider -q tests --doctest-modules varp \
+	$(PY) -m pytest -p no:cacheprovider -q tests --ignore=tests/browser --doctest-modules varp \
 	  --nbval --nbval-current-env --nbval-cell-timeout=900 notebooks
+
+# ---------------------------------------------------------------- the web edition
+# The committed notebooks as they are (nothing is executed), with pages generated from data/ and
+# figures/ (varp/web); Sphinx builds build/site-src into a clean build/html. Reads data/, figures/
+# and notebooks/, writes only build/. The browser test needs Debian's Chromium (/usr/bin/chromium).
+html: $(STAMP)
+	$(PY) -m varp.web build/html
+
+test-html: html
+	$(PY) -m pytest -p no:cacheprovider -q tests/browser
 
 # ---------------------------------------------------------------- notebooks (developers)
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
