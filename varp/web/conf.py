@@ -7,7 +7,7 @@ page fetches nothing from another host.
 
 project = "varp-report"
 author = "the varp-report authors"
-copyright = "the varp-report authors; the paper: L. Bigelli, F. Polenta, S. Fiori"
+copyright = "the varp-report authors (the captions quoted in the gallery are the paper's authors')"
 extensions = ["myst_nb"]
 exclude_patterns = ["_build", "**.ipynb_checkpoints"]
 

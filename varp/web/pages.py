@@ -244,7 +244,7 @@ def index_page(notebooks=NOTEBOOKS) -> str:
              "(with the outputs the tests check; nothing is re-run to build this site).", "",
              f"- {link('gallery.html', 'The gallery')}: Figures 2–20 beside the paper's captions and our verdicts",
              f"- {link('claims.html', 'The claims')}: every claim with its verdict and support, to filter and sort",
-             f"- {link('tables/index.html', 'The data tables')}: every table of `data/`, one row per experiment",
+             f"- {link('tables/index.html', 'The data tables')}: every table of `data/`, each row with an anchor",
              "", "## Chapters", ""]
     lines += [f"{n}. {link('notebooks/' + nb.stem + '.html', md_title(t))}"
               for n, (nb, t) in enumerate(zip(chapters, titles), start=1)]
@@ -262,7 +262,7 @@ def md_title(text: str) -> str:
 
 def gallery_page(entries: list[dict]) -> str:
     """The gallery: each figure beside the paper's caption, our verdicts (with support) and its sources."""
-    lines = ["# Gallery: Figures 2–20", "",
+    lines = ["---", "hide-toc: true", "---", "", "# Gallery: Figures 2–20", "",
              "Each of the paper's Figures 2–20 as we re-make it, beside the paper's caption (quoted word for word, "
              "`data/captions.csv`), our verdicts on the paper's claims about it, each with its support: the share of "
              "200 draws of the values the paper leaves unstated in which the claim holds, with a 95 % interval "
@@ -313,7 +313,7 @@ def claims_page(records: list[dict]) -> str:
                 '<input id="claims-filter" type="search" placeholder="a word: fails, fig08, reaches ..." '
                 'autocomplete="off"> <span id="claims-count"></span></p>')
     return "\n".join([
-        "# The claims", "",
+        "---", "hide-toc: true", "---", "", "# The claims", "",
         f"All {len(records)} claims of the report ({counts}): the paper's claims about its figures and models, "
         "and ours beyond the paper (fleets, SO(3), energy, the corridor), one row per row of a "
         "`data/*_claims.csv` table. A verdict is our run's; the support, where the study of notebook 07 "
