@@ -212,19 +212,34 @@ def html_id(value: str) -> str:
 
 
 def raw_html(body: str) -> str:
-    """A MyST raw-HTML block."""
-    return f"```{{raw}} html\n{body}\n```\n"
+    """A MyST raw-HTML block, its fence longer than any run of backticks in `body`.
+
+    >>> raw_html("<b>x</b>")
+    '```{raw} html\\n<b>x</b>\\n```\\n'
+    """
+    fence = "`" * max([3] + [len(run) + 1 for run in re.findall(r"`+", body)])
+    return f"{fence}{{raw}} html\n{body}\n{fence}\n"
 
 
 def html_table(columns: list, rows: list[list], row_ids: list | None = None, table_id: str = "",
                css: str = "") -> str:
-    """A plain HTML table; cells are escaped text, or HTML when given as ('html', markup)."""
+    """A plain HTML table; cells are escaped text, or HTML when given as ('html', markup).
+
+    >>> print(html_table(["a", "b"], [["x<y", ("html", "<i>z</i>")]], ["row-1"]))
+    <table>
+    <thead><tr><th>a</th><th>b</th></tr></thead>
+    <tbody>
+    <tr id="row-1"><td>x&lt;y</td><td><i>z</i></td></tr>
+    </tbody>
+    </table>
+    """
     def cell(value):
         return value[1] if isinstance(value, tuple) else html.escape(str(value))
+    def open_row(i):
+        return f'<tr id="{row_ids[i]}">' if row_ids else "<tr>"
     head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
-    body = "\n".join(
-        f"<tr{f' id={chr(34)}{row_ids[i]}{chr(34)}' if row_ids else ''}>"
-        + "".join(f"<td>{cell(v)}</td>" for v in row) + "</tr>" for i, row in enumerate(rows))
+    body = "\n".join(open_row(i) + "".join(f"<td>{cell(v)}</td>" for v in row) + "</tr>"
+                     for i, row in enumerate(rows))
     attrs = (f' id="{table_id}"' if table_id else "") + (f' class="{css}"' if css else "")
     return f"<table{attrs}>\n<thead><tr>{head}</tr></thead>\n<tbody>\n{body}\n</tbody>\n</table>"
 
