@@ -91,7 +91,7 @@ def test_gallery_shows_every_figure_with_typeset_captions_and_verdicts(site):
         assert page.locator(".gallery-item").count() == 19
         assert page.locator(".gallery-item img").count() == 19
         assert page.locator(".verdict-summary").count() == 19
-        # MathJax 2 replaces each \(...\) by its rendering: no TeX source is left in the captions.
+        # MathJax replaces each \(...\) by its rendering: no TeX source is left in the captions.
         assert page.locator(".gallery-text .MathJax").count() > 100
         captions = page.locator(".gallery-text").all_inner_texts()
         assert not [c for c in captions if "\\(" in c or "$" in c]
