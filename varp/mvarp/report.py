@@ -8,8 +8,6 @@
 
 from __future__ import annotations
 
-import re
-
 import pandas as pd
 
 from .. import claims as C
@@ -127,7 +125,7 @@ def panel_title(panel: str, row: dict) -> str:
     (b) $\\alpha$ = 2, $C_a^T$ = 5, $\\ell_a^T$ = 0.2†, $C_r^T$ = 0.5†, $\\ell_r^T$ = 0.2†, 3000 steps†
     $C_r^O$ = 2, $\\ell_r^O$ = 0.07, three obstacles†
     """
-    head = f"({panel[-1]}) " if re.fullmatch(r"fig\d+[a-z]", panel) else ""    # fig20b, not fig17_core
+    head = f"({panel[-1]}) " if figure_of(panel) != panel else ""    # fig20b, not fig17_core
     text = head + caption_line(row, ["alpha", "Ca_T", "la_T", "Cr_T", "lr_T"])
     text += f", {row['steps']} steps" + ("†" if "steps" in row["chosen"] else "")
     n = len(row["obstacle_lat"])
