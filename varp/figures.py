@@ -42,6 +42,17 @@ PIT_CMAP = colors.ListedColormap(POTENTIAL_CMAP(np.linspace(0.0, 0.5, 128)), nam
 SPIKE_CMAP = colors.ListedColormap(POTENTIAL_CMAP(np.linspace(0.5, 1.0, 128)), name="varp_potential_spike")
 
 
+def with_chosen_note(title: str, *texts: str) -> str:
+    """`title`, and a line saying what † means when it or any of `texts` (panel titles) has one.
+
+    >>> with_chosen_note("Fig 2", "target (12, 12)†").splitlines()[-1] == CHOSEN_NOTE
+    True
+    >>> with_chosen_note("Fig 2", "alpha = 0.2")
+    'Fig 2'
+    """
+    return title + (f"\n{CHOSEN_NOTE}" if any("†" in t for t in (title, *texts)) else "")
+
+
 def styled(draw):
     """Draw a figure under the report's style (a decorator for the figure functions)."""
     @functools.wraps(draw)

@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from matplotlib.ticker import FuncFormatter, MultipleLocator
 
-from ..figures import CHOSEN_NOTE, potential_scale, styled
+from ..figures import potential_scale, styled, with_chosen_note
 from ..potentials import potential
 from .metrics import unwrapped, wrap_drops, wrap_rises
 
@@ -22,6 +22,11 @@ TARGET_COLOUR = "tab:blue"
 OBSTACLE_COLOUR = "#a63603"
 PATH_COLOUR = "tab:red"
 WINDOW = 10.0      # s: the after-arrival window of row (c), ~15 periods of the chatter at h = 0.01
+
+
+def _arrived(arrival_time) -> bool:
+    """Whether the robot arrived (metrics give None or inf when it never does)."""
+    return arrival_time is not None and math.isfinite(arrival_time)
 
 
 def _surface_grid(setup, extent, n=121):
@@ -65,7 +70,7 @@ def orbit_zoom(ax, run, setup, arrival_time=None) -> tuple:
     robot never arrives), which the target's marker hides at the plan view's scale. Returns the
     zoomed square (x0, x1, y0, y1)."""
     t, x, y = run["t"].to_numpy(), run["x"].to_numpy(), run["y"].to_numpy()
-    arrived = arrival_time is not None and math.isfinite(arrival_time)
+    arrived = _arrived(arrival_time)
     after = t >= (arrival_time if arrived else t[-1] - 0.1 * (t[-1] - t[0]))
     q = np.asarray(setup.target.position, dtype=float)
     cx, cy = (q if arrived else (x[after].mean(), y[after].mean()))
@@ -123,7 +128,7 @@ def control_panels(axes, run, arrival_time=None, window=None):
     """
     t = run["t"].to_numpy()
     keep = slice(None) if window is None else (t >= window[0]) & (t <= window[1])
-    arrived = arrival_time is not None and math.isfinite(arrival_time)
+    arrived = _arrived(arrival_time)
     theta = run["theta"].to_numpy()
     unwrap = window is None and wrap_drops(theta) + wrap_rises(theta) > 3
     shown = {"FR": run["FR"].to_numpy(), "FL": run["FL"].to_numpy(),
@@ -154,12 +159,11 @@ def control_panels(axes, run, arrival_time=None, window=None):
         axes[2].set_yticks([0, math.pi, 2 * math.pi], ["0", "π", "2π"])
     axes[0].axhline(0, color="0.6", lw=0.6)
     axes[1].axhline(0, color="0.6", lw=0.6)
-    return unwrap
 
 
 def _window(run, arrival_time) -> tuple:
     t = run["t"].to_numpy()
-    if arrival_time is not None and math.isfinite(arrival_time) and arrival_time + WINDOW <= t[-1]:
+    if _arrived(arrival_time) and arrival_time + WINDOW <= t[-1]:
         return (arrival_time, arrival_time + WINDOW)
     return (t[-1] - WINDOW, t[-1])
 
@@ -170,13 +174,12 @@ def kelly_figure(run, setup, title: str, extent, arrival_time=None, subtitle: st
     3D potential surface; (b) control figures, F_R(t), F_L(t), theta(t) and the distance to the
     target over the run; (c) the same over the 10 s after arrival, where the thrusts chatter."""
     fig = Figure(figsize=(15, 11.2), layout="constrained")
-    note = f"\n{CHOSEN_NOTE}" if "†" in title + subtitle else ""
-    fig.suptitle(title + (f"\n{subtitle}" if subtitle else "") + note, fontsize=11)
+    fig.suptitle(with_chosen_note(title + (f"\n{subtitle}" if subtitle else "")), fontsize=11)
     top, middle, bottom = fig.subfigures(3, 1, height_ratios=[1.45, 1, 0.8])
     top.suptitle("(a) Target approaching", fontsize=10, x=0.02, ha="left")
     middle.suptitle("(b) Control figures", fontsize=10, x=0.02, ha="left")
     t0, t1 = _window(run, arrival_time)
-    arrived = arrival_time is not None and math.isfinite(arrival_time) and t0 == arrival_time
+    arrived = _arrived(arrival_time) and t0 == arrival_time
     bottom.suptitle(f"(c) The {WINDOW:g} s after arrival (t = {t0:.0f}-{t1:.0f} s), magnified"
                     if arrived else f"(c) The run's last {WINDOW:g} s, magnified",
                     fontsize=10, x=0.02, ha="left")

@@ -16,7 +16,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-from ..figures import CHOSEN_NOTE, potential_scale, styled
+from ..figures import potential_scale, styled, with_chosen_note
 from . import metrics as SM
 from .model import potential
 
@@ -173,8 +173,7 @@ def sphere_figure(panels, title: str, arrival_radius=None) -> Figure:
     potential's colour bar, distances below."""
     n = len(panels)
     fig = Figure(figsize=(4.3 * n + 0.8, 7.0), layout="constrained")
-    dagger = any("†" in p[2] for p in panels) or "†" in title
-    fig.suptitle(title + (f"\n{CHOSEN_NOTE}" if dagger else ""), fontsize=11)
+    fig.suptitle(with_chosen_note(title, *(p[2] for p in panels)), fontsize=11)
     grid = fig.add_gridspec(2, n, height_ratios=[2.7, 1])
     lower = []
     for k, (run, setup, panel_title) in enumerate(panels):
