@@ -10,8 +10,6 @@ slider's redraw stays well under 0.3 s. They take simulation results and draw; n
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -21,7 +19,7 @@ from matplotlib.ticker import MaxNLocator
 from ..figures import potential_scale, styled
 from ..kelly.metrics import distance_to as plane_distance
 from ..kelly.metrics import plot_extent
-from ..mvarp.figures import view_frame, visible_half
+from ..mvarp.figures import graticule_lines, project, view_frame, visible_half
 from ..mvarp.metrics import distance_to, positions
 from ..mvarp.model import potential as sphere_potential
 from ..potentials import potential
@@ -163,21 +161,18 @@ class SphereCanvas:
         _colour(self.V, V)
 
     def _graticule(self, frame) -> None:
-        t = np.radians(np.arange(-180.0, 181.0, 2.0))
-        lines = [np.stack([math.cos(a) * np.cos(t), math.cos(a) * np.sin(t), np.full_like(t, math.sin(a))], -1)
-                 for a in np.radians(np.arange(-60.0, 61.0, 30.0))]
-        lines += [np.stack([np.cos(t / 2) * math.cos(b), np.cos(t / 2) * math.sin(b), np.sin(t / 2)], -1)
-                  for b in np.radians(np.arange(-180.0, 180.0, 30.0))]
-        pts = np.concatenate([np.vstack([line, [np.nan] * 3]) for line in lines])
+        """The report's graticule (`varp.mvarp.figures.graticule_lines`) as one line, NaN between
+        its parts, on the near side."""
+        pts = np.concatenate([np.vstack([line, [np.nan] * 3]) for line in graticule_lines()])
         xy = self._project(pts, frame, front=True)
         self.graticule.set_data(xy[:, 0], xy[:, 1])
 
     @staticmethod
     def _project(points, frame, front: bool) -> np.ndarray:
         """Screen coordinates of `points` on the near (front) or the far side, NaN elsewhere."""
-        p = np.asarray(points, dtype=float).reshape(-1, 3) @ frame.T
-        keep = (p[:, 2] >= 0.0) if front else (p[:, 2] < 0.0)
-        return np.where(keep[:, None], p[:, :2], np.nan)
+        x, y, near = project(np.asarray(points, dtype=float).reshape(-1, 3), frame)
+        keep = near if front else ~near
+        return np.column_stack([np.where(keep, x, np.nan), np.where(keep, y, np.nan)])
 
     def update(self, setup, run, title: str) -> None:
         """Redraw for the set-up `setup` (a `SphereSetup` on S^2) and its run (eq 52)."""

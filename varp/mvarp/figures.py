@@ -11,7 +11,6 @@ Each function takes simulation results and returns a matplotlib `Figure` (or dra
 
 from __future__ import annotations
 
-
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
@@ -60,27 +59,32 @@ def visible_half(frame, n: int = PIXELS):
     return P, depth
 
 
-def _project(points, frame):
-    """Screen coordinates and whether each point faces the viewer."""
+def project(points, frame):
+    """Screen coordinates of points of S^2 (the frame of `view_frame`) and whether each faces the
+    viewer."""
     p = np.asarray(points, dtype=float) @ frame.T
     return p[..., 0], p[..., 1], p[..., 2] >= 0.0
 
 
-def _graticule(ax, frame, step_deg: int = 30) -> None:
-    """Meridians and parallels every `step_deg` degrees, on the visible half only."""
+def graticule_lines(step_deg: int = 30) -> list:
+    """Parallels and meridians every `step_deg` degrees, each an array of points of S^2 (1° apart)."""
     t = np.radians(np.linspace(-180, 180, 361))
     u = np.radians(np.linspace(-90, 90, 181))
     lines = [np.stack([np.cos(a) * np.cos(t), np.cos(a) * np.sin(t), np.full_like(t, np.sin(a))], -1)
              for a in np.radians(np.arange(-90 + step_deg, 90, step_deg))]
-    lines += [np.stack([np.cos(u) * np.cos(b), np.cos(u) * np.sin(b), np.sin(u)], -1)
-              for b in np.radians(np.arange(-180, 180, step_deg))]
-    for line in lines:
-        x, y, front = _project(line, frame)
+    return lines + [np.stack([np.cos(u) * np.cos(b), np.cos(u) * np.sin(b), np.sin(u)], -1)
+                    for b in np.radians(np.arange(-180, 180, step_deg))]
+
+
+def _graticule(ax, frame, step_deg: int = 30) -> None:
+    """The graticule on the visible half only."""
+    for line in graticule_lines(step_deg):
+        x, y, front = project(line, frame)
         ax.plot(np.where(front, x, np.nan), np.where(front, y, np.nan), color="0.45", lw=0.3, alpha=0.6)
 
 
 def _marker(ax, point, frame, **style) -> None:
-    x, y, front = _project(point, frame)
+    x, y, front = project(point, frame)
     ax.plot(x, y, alpha=1.0 if front else 0.35, zorder=6, **style)
 
 
@@ -101,7 +105,7 @@ def sphere_panel(ax, run, setup, title: str = ""):
     image.set_norm(norm)
     ax.add_patch(Circle((0, 0), 1.0, fill=False, lw=0.8, color="0.3", zorder=2))
     _graticule(ax, frame)
-    x, y, front = _project(SM.positions(run), frame)
+    x, y, front = project(SM.positions(run), frame)
     ax.plot(np.where(front, np.nan, x), np.where(front, np.nan, y), color=PATH_COLOUR, lw=0.8,
             alpha=0.3, zorder=4, label="path, far half")
     ax.plot(np.where(front, x, np.nan), np.where(front, y, np.nan), color=PATH_COLOUR, lw=1.3,
@@ -124,7 +128,7 @@ def orbit_inset(ax, x, y, front, setup, frame, near: float = 0.3) -> None:
     """The orbit round the target magnified in the panel's bottom right corner, when the path's last
     third stays within `near` rad of the target (the target's marker hides it at the sphere's scale)."""
     tail = slice(2 * len(x) // 3, None)
-    qx, qy, q_front = _project(setup.target.position, frame)
+    qx, qy, q_front = project(setup.target.position, frame)
     dist = np.hypot(x[tail] - qx, y[tail] - qy)
     if not (q_front and np.all(front[tail]) and dist.max() < near):
         return
