@@ -62,11 +62,7 @@ class KellyExplorer(P.Explorer):
         self.experiment, self.fixed = experiment, dict(fixed)
         self.rows = kelly_rows()                 # read once: a redraw only builds a set-up
         base = self.setup(self.fixed)            # checks the row and the fixed values now
-        if base.obstacles:   # several obstacles with different repulsions (Fig 6) show the largest
-            Cr, lr = "Cr_O", "lr_O"
-            Cr0, lr0 = max(o.Cr for o in base.obstacles), max(o.lr for o in base.obstacles)
-        else:
-            Cr, lr, Cr0, lr0 = "Cr_T", "lr_T", base.target.Cr, base.target.lr
+        Cr, lr, Cr0, lr0 = P.repulsion(base)
         self.columns = {"alpha": "alpha", "Ca": "Ca_T", "la": "la_T", "Cr": Cr, "lr": lr,
                         "start_x": "start_x", "start_y": "start_y"}
         self.defaults = {"alpha": base.alpha, "Ca": base.target.Ca, "la": base.target.la, "Cr": Cr0,

@@ -120,6 +120,14 @@ class Explorer:
         display(fig)
 
 
+def repulsion(setup) -> tuple:
+    """The columns the C_r and ℓ_r sliders replace, and their first values: the obstacles' when the
+    row has obstacles (the largest of several different ones, as in Fig 6), else the target's own."""
+    if setup.obstacles:
+        return "Cr_O", "lr_O", max(o.Cr for o in setup.obstacles), max(o.lr for o in setup.obstacles)
+    return "Cr_T", "lr_T", setup.target.Cr, setup.target.lr
+
+
 def interactive() -> bool:
     """Whether to show sliders: in a Jupyter kernel driven by a person's frontend (JupyterLab,
     Notebook, VS Code: they let the kernel ask for input), unless VARP_BATCH is set. papermill,

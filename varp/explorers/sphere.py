@@ -61,11 +61,7 @@ class SphereExplorer(P.Explorer):
         self.panel, self.fixed = panel, dict(fixed)
         self.rows = sphere_rows()               # read once: a redraw only builds a set-up
         base = self.setup(self.fixed)           # checks the row and the fixed values now
-        if base.obstacles:   # several obstacles with different repulsions show the largest
-            Cr, lr = "Cr_O", "lr_O"
-            Cr0, lr0 = max(o.Cr for o in base.obstacles), max(o.lr for o in base.obstacles)
-        else:
-            Cr, lr, Cr0, lr0 = "Cr_T", "lr_T", base.target.Cr, base.target.lr
+        Cr, lr, Cr0, lr0 = P.repulsion(base)
         self.columns = {"alpha": "alpha", "Ca": "Ca_T", "la": "la_T", "Cr": Cr, "lr": lr,
                         "start_lat": "x0_lat", "start_lon": "x0_lon"}
         self.defaults = {"alpha": base.alpha, "Ca": base.target.Ca, "la": base.target.la, "Cr": Cr0,
