@@ -21,7 +21,6 @@ set-up from a row (`build_setup`) and how to turn a run into metrics (`compute_m
 
 from __future__ import annotations
 
-import csv
 import math
 from pathlib import Path
 
@@ -29,7 +28,7 @@ import pandas as pd
 
 from ._checks import folder
 from .paths import DATA, FIGURES, SETTINGS
-from .tables import read_settings
+from .tables import read_rows, read_settings
 
 OPS = {
     "<": lambda v, t: v < t,
@@ -48,13 +47,7 @@ KINDS = DATA / "claim_kinds.csv"
 
 def _rows(path: Path, columns) -> list[tuple[str, dict]]:
     """(where, row) for every row of a CSV file with `#` comment lines, checking its columns."""
-    with path.open(newline="") as fh:
-        reader = csv.DictReader(row for row in fh if not row.lstrip().startswith("#"))
-        missing = [c for c in columns if c not in (reader.fieldnames or [])]
-        if missing:
-            raise ValueError(f"{path}: missing columns {missing}")
-        return [(f"{path}, row {n}", {k: (v or "").strip() for k, v in raw.items()})
-                for n, raw in enumerate(reader, start=2)]
+    return [(f"{path}, row {n}", row) for n, row in enumerate(read_rows(path, columns), start=2)]
 
 
 def read_kinds(path=KINDS) -> dict:

@@ -70,6 +70,25 @@ def _number(text, where: str, context: str = "") -> float:
     return value
 
 
+def read_rows(path, columns=()) -> list[dict]:
+    """The rows of a CSV table of data/ (lines starting with '#' are comments), as dicts of stripped
+    text; the table must have the columns `columns`.
+
+    >>> from varp.paths import DATA
+    >>> read_rows(DATA / "captions.csv", ["figure", "caption"])[0]["figure"]
+    'fig02'
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{path}: no such table")
+    with path.open(newline="") as fh:
+        reader = csv.DictReader(row for row in fh if not row.lstrip().startswith("#"))
+        missing = [c for c in columns if c not in (reader.fieldnames or [])]
+        if missing:
+            raise ValueError(f"{path}: missing columns {missing}")
+        return [{k: (v or "").strip() for k, v in raw.items()} for raw in reader]
+
+
 def read_table(path, schema: dict, id_column: str = "experiment", descriptive: tuple = ()) -> dict:
     """Read a data table into {experiment id: {column: value}}, checking every cell and its provenance.
 

@@ -14,7 +14,6 @@ checked by the browser test; headings of the notebooks are addressed by the ids 
 
 from __future__ import annotations
 
-import csv
 import html
 import json
 import re
@@ -25,6 +24,7 @@ from docutils.nodes import make_id
 
 from ..claims import read_claims, read_kinds
 from ..paths import DATA, FIGURES, ROOT
+from ..tables import read_rows
 
 NOTEBOOKS = ROOT / "notebooks"
 REFERENCE = ("L. Bigelli, F. Polenta, S. Fiori, *Virtual Attractive-Repulsive Potentials Control Theory: "
@@ -39,20 +39,6 @@ CLAIM_MODELS = {"attitude": "so3", "corridor": "kelly"}
 CLAIM_NOTEBOOKS = {"kelly": "03", "sphere": "04", "swarm": "01", "fleet": "08", "sphere_fleet": "08",
                    "attitude": "09", "energy": "09", "corridor": "06"}
 VERDICT_ORDER = ("holds", "fails", "inconclusive", "holds by construction", "fails by construction")
-
-
-def read_rows(path) -> list[dict]:
-    """The rows of a CSV table of data/ (lines starting with '#' are comments), as dicts of stripped text.
-
-    >>> read_rows(DATA / "captions.csv")[0]["figure"]
-    'fig02'
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"{path}: no such table")
-    with path.open(newline="") as fh:
-        return [{k: (v or "").strip() for k, v in row.items()}
-                for row in csv.DictReader(line for line in fh if not line.lstrip().startswith("#"))]
 
 
 def comments(path) -> str:
