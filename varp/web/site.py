@@ -18,6 +18,7 @@ from pathlib import Path
 import mathjax
 from sphinx.cmd.build import build_main
 
+from ..io import atomic_path
 from ..paths import DATA, FIGURES, ROOT
 from . import pages
 
@@ -40,8 +41,8 @@ def _put_bytes(path: Path, data: bytes, written: set) -> None:
     written.add(path)
     if path.is_file() and path.read_bytes() == data:
         return
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_bytes(data)
+    with atomic_path(path) as tmp:     # an interrupted layout leaves no half-written source
+        tmp.write_bytes(data)
 
 
 def _put_tree(source: Path, dest: Path, written: set) -> None:
