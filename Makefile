@@ -56,8 +56,10 @@ CORE_SRC := $(wildcard varp/*.py) data/metric_settings.csv data/claim_kinds.csv
 KELLY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py) data/kelly_claims.csv
 KELLY_NB := notebooks/03_kelly_experiments.ipynb
 KELLY_IDS := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {print $$1}' data/kelly_experiments.csv)
-# Each of the paper's figures (Figs 2-14 here, 15-20 below) is a PNG and a vector PDF for print.
-KELLY_FIGS := $(KELLY_IDS:%=figures/%.png) $(KELLY_IDS:%=figures/%.pdf)
+# Each of the paper's figures (Figs 2-14 here, 15-20 below) is a PNG and a vector PDF for print:
+# $(call paper_figs,IDS) names both files of each id.
+paper_figs = $(1:%=figures/%.png) $(1:%=figures/%.pdf)
+KELLY_FIGS := $(call paper_figs,$(KELLY_IDS))
 
 # The swarm notebook makes all its figures in one run (its rows are one study, not one figure each):
 # the committed notebook runs CI-sized scans and a 12 x 12 diagram, `make figures` the full size.
@@ -71,7 +73,7 @@ SPHERE_SRC := $(CORE_SRC) $(wildcard varp/manifolds/*.py varp/mvarp/*.py) data/s
 SPHERE_NB := notebooks/04_sphere_mvarp.ipynb
 SPHERE_PANELS := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {print $$1}' data/sphere_experiments.csv)
 SPHERE_IDS := $(sort $(shell echo $(SPHERE_PANELS) | tr ' ' '\n' | sed 's/\([0-9]\)[a-z]$$/\1/'))
-SPHERE_FIGS := $(SPHERE_IDS:%=figures/%.png) $(SPHERE_IDS:%=figures/%.pdf)
+SPHERE_FIGS := $(call paper_figs,$(SPHERE_IDS))
 
 # Notebook 05 (integrators) and 06 (maps) each make their figures in one run.
 STUDY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp/*.py varp/studies/*.py) \
@@ -149,11 +151,11 @@ endef
 
 KELLY_BATCH_1 := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {if (n++ % 2 == 0) print $$1}' data/kelly_experiments.csv)
 KELLY_BATCH_2 := $(filter-out $(KELLY_BATCH_1),$(KELLY_IDS))
-$(KELLY_BATCH_1:%=figures/%.png) $(KELLY_BATCH_1:%=figures/%.pdf) &: PARAMS = build/params/kelly/%.json
-$(KELLY_BATCH_1:%=figures/%.png) $(KELLY_BATCH_1:%=figures/%.pdf) &: $(KELLY_BATCH_1:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
+$(call paper_figs,$(KELLY_BATCH_1)) &: PARAMS = build/params/kelly/%.json
+$(call paper_figs,$(KELLY_BATCH_1)) &: $(KELLY_BATCH_1:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
 	$(call run_batch,kelly_1,$(KELLY_NB),$(KELLY_BATCH_1),$(KELLY_SRC))
-$(KELLY_BATCH_2:%=figures/%.png) $(KELLY_BATCH_2:%=figures/%.pdf) &: PARAMS = build/params/kelly/%.json
-$(KELLY_BATCH_2:%=figures/%.png) $(KELLY_BATCH_2:%=figures/%.pdf) &: $(KELLY_BATCH_2:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
+$(call paper_figs,$(KELLY_BATCH_2)) &: PARAMS = build/params/kelly/%.json
+$(call paper_figs,$(KELLY_BATCH_2)) &: $(KELLY_BATCH_2:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
 	$(call run_batch,kelly_2,$(KELLY_NB),$(KELLY_BATCH_2),$(KELLY_SRC))
 
 # The sphere table has one row per panel (fig15a ... fig15d); a figure depends on its panels' rows.
@@ -166,12 +168,12 @@ $(SPHERE_PANELS:%=build/params/sphere/%.json): build/params/sphere/.split ;
 SPHERE_BATCH_1 := $(wordlist 1,3,$(SPHERE_IDS))
 SPHERE_BATCH_2 := $(filter-out $(SPHERE_BATCH_1),$(SPHERE_IDS))
 sphere_rows_of = $(filter build/params/sphere/$(1)%,$(SPHERE_PANELS:%=build/params/sphere/%.json))
-$(SPHERE_BATCH_1:%=figures/%.png) $(SPHERE_BATCH_1:%=figures/%.pdf) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
-$(SPHERE_BATCH_1:%=figures/%.png) $(SPHERE_BATCH_1:%=figures/%.pdf) &: $(foreach f,$(SPHERE_BATCH_1),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
+$(call paper_figs,$(SPHERE_BATCH_1)) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
+$(call paper_figs,$(SPHERE_BATCH_1)) &: $(foreach f,$(SPHERE_BATCH_1),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
                                      $(SPHERE_SRC) | $(STAMP)
 	$(call run_batch,sphere_1,$(SPHERE_NB),$(SPHERE_BATCH_1),$(SPHERE_SRC))
-$(SPHERE_BATCH_2:%=figures/%.png) $(SPHERE_BATCH_2:%=figures/%.pdf) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
-$(SPHERE_BATCH_2:%=figures/%.png) $(SPHERE_BATCH_2:%=figures/%.pdf) &: $(foreach f,$(SPHERE_BATCH_2),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
+$(call paper_figs,$(SPHERE_BATCH_2)) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
+$(call paper_figs,$(SPHERE_BATCH_2)) &: $(foreach f,$(SPHERE_BATCH_2),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
                                      $(SPHERE_SRC) | $(STAMP)
 	$(call run_batch,sphere_2,$(SPHERE_NB),$(SPHERE_BATCH_2),$(SPHERE_SRC))
 
