@@ -139,14 +139,15 @@ define run_batch
 	  if [[ ! -e $$f || ! -e figures/$$id.pdf || -n $$(find $(subst %,$$id,$(PARAMS)) $(2) $(4) -newer $$f -print -quit 2>/dev/null) ]]; \
 	  then echo $$id; fi; done | tr '\n' ' '); stale=$${stale% }; \
 	if [[ -z $$stale ]]; then exit 0; fi; \
-	echo "==> figures of $$stale ($(2))"; \
+	echo "==> figures of $$stale ($(2))"; start=$$(date +%s.%N); \
 	rm -rf build/staging/$(1) && mkdir -p build/staging/$(1) build/runs; \
-	$(PAPERMILL) $(2) build/runs/$(1).ipynb -p experiment "$$stale" -p figures_dir ../build/staging/$(1) $(5) \
+	VARP_PREVIEW=0 $(PAPERMILL) $(2) build/runs/$(1).ipynb -p experiment "$$stale" -p figures_dir ../build/staging/$(1) $(5) \
 	  || { echo "make figures: experiment $$stale failed; the figures are unchanged (see build/runs/$(1).ipynb)" >&2; \
 	       exit 1; }; \
 	for id in $$stale; do mv -f build/staging/$(1)/$$id.pdf figures/$$id.pdf; \
 	  mv -f build/staging/$(1)/$$id.png figures/$$id.png; done; \
-	rm -rf build/staging/$(1)
+	rm -rf build/staging/$(1); \
+	echo "<== $(1): $$(wc -w <<< "$$stale") figures in $$(date +%s.%N | awk -v s=$$start '{printf "%.1f", $$1 - s}') s"
 endef
 
 KELLY_BATCH_1 := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {if (n++ % 2 == 0) print $$1}' data/kelly_experiments.csv)
@@ -181,8 +182,8 @@ $(call paper_figs,$(SPHERE_BATCH_2)) &: $(foreach f,$(SPHERE_BATCH_2),$(call sph
 # (and the data/ tables DATA, which the notebook writes into the same staging folder).
 define run_group
 	@echo "==> $(1) figures ($(2))"
-	@rm -rf build/staging/$(1) && mkdir -p build/staging/$(1) build/runs
-	@$(PAPERMILL) $(2) build/runs/$(1).ipynb -p figures_dir ../build/staging/$(1) $(4) \
+	@rm -rf build/staging/$(1) && mkdir -p build/staging/$(1) build/runs && date +%s.%N > build/.started.$(1)
+	@VARP_PREVIEW=0 $(PAPERMILL) $(2) build/runs/$(1).ipynb -p figures_dir ../build/staging/$(1) $(4) \
 	  || { echo "make figures: the $(1) notebook failed; its figures are unchanged (see build/runs/$(1).ipynb)" >&2; exit 1; }
 	@for f in $(3); do test -f build/staging/$(1)/$$(basename $$f) \
 	  || { echo "make figures: the $(1) notebook did not make $$f" >&2; exit 1; }; done
@@ -191,6 +192,8 @@ define run_group
 	@mv -f $(3:figures/%=build/staging/$(1)/%) figures/
 	@$(if $(5),mv -f $(5:data/%=build/staging/$(1)/%) data/)
 	@rm -rf build/staging/$(1)
+	@echo "<== $(1): $(words $(3) $(5)) files in $$(date +%s.%N | awk -v s=$$(cat build/.started.$(1)) '{printf "%.1f", $$1 - s}') s"; \
+	  rm -f build/.started.$(1)
 endef
 
 $(SWARM_FIGS) &: data/swarm_experiments.csv $(SWARM_NB) $(SWARM_SRC) | $(STAMP)

@@ -76,3 +76,48 @@ def test_sphere_lines_stay_inside_the_outline_and_titles_tell_figures_apart():
         assert any(ax.get_label() == "<colorbar>" for ax in fig.axes)
     assert "$C_r^T$ = 0.1" in titles["fig18"] and titles["fig18"] != titles["fig19"]
     assert "two obstacles" in titles["fig19"] and "one obstacle" in titles["fig18"]
+
+
+def test_a_settled_layout_is_frozen_and_draws_as_its_second_pass(tmp_path):
+    """settle_layout runs the constrained layout twice and freezes it: a later save draws what an
+    unfrozen figure draws after two passes, and does not move anything again."""
+    import io as _io
+
+    from varp.io import DPI, save_paper_figure, settle_layout
+
+    setup = kelly_setup("fig08")
+    run = trajectory(setup)
+
+    def figure():
+        return kelly_figure(run, setup, "Fig 8", plot_extent(setup, run), None, "")
+
+    unfrozen = figure()
+    engine = unfrozen.get_layout_engine()
+    engine.execute(unfrozen)                       # the first pass; the save runs the second
+    reference = _io.BytesIO()
+    unfrozen.savefig(reference, format="png", dpi=DPI, metadata={"Software": None})
+    frozen = figure()
+    settle_layout(frozen)
+    assert type(frozen.get_layout_engine()).__name__ == "PlaceHolderLayoutEngine"
+    again = _io.BytesIO()
+    frozen.savefig(again, format="png", dpi=DPI, metadata={"Software": None})
+    assert again.getvalue() == reference.getvalue()
+    positions = [ax.get_position().bounds for ax in frozen.axes]
+    frozen.savefig(_io.BytesIO(), format="png", dpi=DPI)
+    assert [ax.get_position().bounds for ax in frozen.axes] == positions   # a draw moves nothing
+    settle_layout(frozen)                          # frozen already: nothing to do
+    assert save_paper_figure(frozen, tmp_path, "f").exists() and (tmp_path / "f.pdf").exists()
+
+
+def test_preview_is_left_out_only_when_asked(monkeypatch):
+    from varp.io import preview
+
+    fig = object()
+    monkeypatch.delenv("VARP_PREVIEW", raising=False)
+    assert preview(fig) is fig
+    monkeypatch.setenv("VARP_PREVIEW", "1")
+    assert preview(fig) is fig
+    monkeypatch.setenv("VARP_PREVIEW", "0")
+    assert preview(fig) is None
+    report = SphereReport("fig16", figures_dir=None)
+    assert report.show("fig16") is not None       # nothing saved: the figure is the only copy

@@ -67,10 +67,27 @@ def save_paper_figure(fig, figures_dir, name: str) -> Path:
     for print (the potential's surface or image stays a raster inside it).
 
     A constrained layout with colour bars and insets settles on its second pass, so the layout runs
-    once before the first save: the PNG and the PDF then show the same, settled, layout."""
-    engine = fig.get_layout_engine()
-    if engine is not None:
-        engine.execute(fig)
+    twice and is then frozen: the PNG, the PDF and the notebook's preview show the same, settled,
+    layout, and none of them pays for a third pass (a pass costs about a second on Figs 2-14)."""
+    settle_layout(fig)
     png = save_figure(fig, Path(figures_dir) / f"{name}.png")
     save_figure(fig, Path(figures_dir) / f"{name}.pdf")
     return png
+
+
+def settle_layout(fig, passes: int = 2) -> None:
+    """Run a figure's layout engine `passes` times, then freeze its positions (no engine), so that
+    every later draw shows this layout without recomputing it."""
+    engine = fig.get_layout_engine()
+    if engine is None or type(engine).__name__ == "PlaceHolderLayoutEngine":   # frozen already
+        return
+    for _ in range(passes):
+        engine.execute(fig)
+    fig.set_layout_engine("none")
+
+
+def preview(fig):
+    """`fig` for the notebook to show inline, or None when the environment variable VARP_PREVIEW is
+    0: `make figures` runs the notebooks for their saved PNGs and PDFs only, and an inline copy would
+    draw each figure once more (twice, with bbox_inches="tight") into a notebook nobody reads."""
+    return None if os.environ.get("VARP_PREVIEW", "1").strip() == "0" else fig

@@ -16,7 +16,7 @@ import pandas as pd
 
 from ..claims import ClaimsReport, claims_for, evaluate, references, support_table
 from ..figures import caption_line, parameter_text, radians_text, symbols
-from ..io import save_paper_figure
+from ..io import preview, save_paper_figure
 from ..paths import DATA
 from ..tables import pick
 from .figures import kelly_figure
@@ -72,12 +72,21 @@ class KellyReport(ClaimsReport):
     def compute_metrics(self, run, setup):
         return metrics(run, setup, self.settings)
 
+    def run(self, exp: str) -> pd.DataFrame:
+        """The run of `exp` by the compiled loop (`varp.kelly.compiled.trajectory`): the table of
+        `varp.kelly.model.simulate` bit for bit (tests/test_compiled.py), a few milliseconds instead
+        of a second of Python per run of 40,000 steps."""
+        if exp not in self._runs:
+            self._runs[exp] = trajectory(self.setup(exp))
+        return self._runs[exp]
+
     def parameters(self):
         return self.parameter_table(["figure", "label", "alpha", "Ca_T", "la_T", "Cr_T", "Cr_O",
                                      "lr_O", "t_final", "theta0_deg"], ("Cr_O", "lr_O"))
 
     def show(self, exp: str):
-        """Run, draw and judge one experiment; returns its Figure (None when not selected)."""
+        """Run, draw and judge one experiment; returns its Figure (None when not selected, or when it
+        was saved and VARP_PREVIEW=0 asks for no inline copy: `varp.io.preview`)."""
         if not self.is_selected(exp):
             print(f"{exp}: not selected in this run (experiment = {self.selected[0]!r})")
             return None
@@ -89,7 +98,7 @@ class KellyReport(ClaimsReport):
         if self.figures_dir is not None:
             save_paper_figure(fig, self.figures_dir, exp)
         self.judge(self.claims_table(exp))
-        return fig
+        return fig if self.figures_dir is None else preview(fig)
 
 
 def caption_parameters(row: dict) -> str:
