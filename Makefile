@@ -219,9 +219,11 @@ $(MAPS_FIGS) &: $(MAPS_NB) $(MAPS_SRC) | $(STAMP)
 	$(call run_group,maps,$(MAPS_NB),$(MAPS_FIGS),-p full_size True -p compare_brute_force False)
 
 # ---------------------------------------------------------------- tests
+# On every core (`make test JOBS=1` for one): a test module, or a notebook with its kernel, stays on
+# one worker (--dist loadscope), so a notebook's cells run in order in one kernel.
 test: $(STAMP)
-	$(PY) -m pytest -p no:cacheprovider -q tests --ignore=tests/browser --doctest-modules varp \
-	  --nbval --nbval-current-env --nbval-cell-timeout=900 notebooks
+	$(PY) -m pytest -p no:cacheprovider -q -n $(JOBS) --dist loadscope tests --ignore=tests/browser \
+	  --doctest-modules varp --nbval --nbval-current-env --nbval-cell-timeout=900 notebooks
 
 # ---------------------------------------------------------------- the web edition
 # The committed notebooks as they are (nothing is executed), with pages generated from data/ and
