@@ -120,6 +120,14 @@ figures: | $(STAMP)
 	    "(it holds $(FIGURES_LOCK)); wait for it to finish" >&2; fi; exit $$rc
 all-figures: $(FIGURES)
 
+# The numba loops compiled once, two parts side by side, before any notebook runs (varp/warm.py): the
+# notebooks then load them from numba's cache instead of each compiling them again after a change.
+COMPILED := build/.compiled
+$(COMPILED): $(shell find varp -name '*.py') | $(STAMP)
+	@mkdir -p $(@D)
+	@$(PY) -m varp warm kelly & pid=$$!; $(PY) -m varp warm sphere swarm; wait $$pid
+	@touch $@
+
 build/params/kelly/.split: data/kelly_experiments.csv $(CORE_SRC) varp/kelly/setups.py | $(STAMP)
 	$(PY) -m varp split $< $(@D)
 	@touch $@
@@ -153,10 +161,10 @@ endef
 KELLY_BATCH_1 := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {if (n++ % 2 == 0) print $$1}' data/kelly_experiments.csv)
 KELLY_BATCH_2 := $(filter-out $(KELLY_BATCH_1),$(KELLY_IDS))
 $(call paper_figs,$(KELLY_BATCH_1)) &: PARAMS = build/params/kelly/%.json
-$(call paper_figs,$(KELLY_BATCH_1)) &: $(KELLY_BATCH_1:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
+$(call paper_figs,$(KELLY_BATCH_1)) &: $(KELLY_BATCH_1:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP) $(COMPILED)
 	$(call run_batch,kelly_1,$(KELLY_NB),$(KELLY_BATCH_1),$(KELLY_SRC))
 $(call paper_figs,$(KELLY_BATCH_2)) &: PARAMS = build/params/kelly/%.json
-$(call paper_figs,$(KELLY_BATCH_2)) &: $(KELLY_BATCH_2:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP)
+$(call paper_figs,$(KELLY_BATCH_2)) &: $(KELLY_BATCH_2:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP) $(COMPILED)
 	$(call run_batch,kelly_2,$(KELLY_NB),$(KELLY_BATCH_2),$(KELLY_SRC))
 
 # The sphere table has one row per panel (fig15a ... fig15d); a figure depends on its panels' rows.
@@ -171,11 +179,11 @@ SPHERE_BATCH_2 := $(filter-out $(SPHERE_BATCH_1),$(SPHERE_IDS))
 sphere_rows_of = $(filter build/params/sphere/$(1)%,$(SPHERE_PANELS:%=build/params/sphere/%.json))
 $(call paper_figs,$(SPHERE_BATCH_1)) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
 $(call paper_figs,$(SPHERE_BATCH_1)) &: $(foreach f,$(SPHERE_BATCH_1),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
-                                     $(SPHERE_SRC) | $(STAMP)
+                                     $(SPHERE_SRC) | $(STAMP) $(COMPILED)
 	$(call run_batch,sphere_1,$(SPHERE_NB),$(SPHERE_BATCH_1),$(SPHERE_SRC))
 $(call paper_figs,$(SPHERE_BATCH_2)) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
 $(call paper_figs,$(SPHERE_BATCH_2)) &: $(foreach f,$(SPHERE_BATCH_2),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
-                                     $(SPHERE_SRC) | $(STAMP)
+                                     $(SPHERE_SRC) | $(STAMP) $(COMPILED)
 	$(call run_batch,sphere_2,$(SPHERE_NB),$(SPHERE_BATCH_2),$(SPHERE_SRC))
 
 # $(call run_group,NAME,NOTEBOOK,FIGURES[,EXTRA[,DATA]]): one papermill run that makes several figures
@@ -196,26 +204,26 @@ define run_group
 	  rm -f build/.started.$(1)
 endef
 
-$(SWARM_FIGS) &: data/swarm_experiments.csv $(SWARM_NB) $(SWARM_SRC) | $(STAMP)
+$(SWARM_FIGS) &: data/swarm_experiments.csv $(SWARM_NB) $(SWARM_SRC) | $(STAMP) $(COMPILED)
 	$(call run_group,swarm,$(SWARM_NB),$(SWARM_FIGS),-p full_size True)
 
-$(NUMERICS_FIGS) &: $(NUMERICS_NB) $(NUMERICS_SRC) | $(STAMP)
+$(NUMERICS_FIGS) &: $(NUMERICS_NB) $(NUMERICS_SRC) | $(STAMP) $(COMPILED)
 	$(call run_group,numerics,$(NUMERICS_NB),$(NUMERICS_FIGS))
 
 # 200 draws of the unstated values and 50 of the +-5 % study per model (the committed notebook reads
 # the tables this writes; tests/test_claims.py runs it with 2 draws).
-$(SUPPORT_FIGS) $(SUPPORT_DATA) &: $(SUPPORT_NB) $(SUPPORT_SRC) | $(STAMP)
+$(SUPPORT_FIGS) $(SUPPORT_DATA) &: $(SUPPORT_NB) $(SUPPORT_SRC) | $(STAMP) $(COMPILED)
 	$(call run_group,support,$(SUPPORT_NB),$(SUPPORT_FIGS),$(SUPPORT_PARAMS),$(SUPPORT_DATA))
 
-$(FLEET_FIGS) &: $(FLEET_NB) $(FLEET_SRC) | $(STAMP)
+$(FLEET_FIGS) &: $(FLEET_NB) $(FLEET_SRC) | $(STAMP) $(COMPILED)
 	$(call run_group,fleets,$(FLEET_NB),$(FLEET_FIGS),-p support_draws 30)
 
-$(LIE_FIGS) &: $(LIE_NB) $(LIE_SRC) | $(STAMP)
+$(LIE_FIGS) &: $(LIE_NB) $(LIE_SRC) | $(STAMP) $(COMPILED)
 	$(call run_group,lie,$(LIE_NB),$(LIE_FIGS))
 
 # The full-size maps (100 x 100), adaptive; the committed notebook runs CI-sized 24 x 24 grids and
 # compares them with brute force (benchmarks/maps.py does that at full size).
-$(MAPS_FIGS) &: $(MAPS_NB) $(MAPS_SRC) | $(STAMP)
+$(MAPS_FIGS) &: $(MAPS_NB) $(MAPS_SRC) | $(STAMP) $(COMPILED)
 	$(call run_group,maps,$(MAPS_NB),$(MAPS_FIGS),-p full_size True -p compare_brute_force False)
 
 # ---------------------------------------------------------------- tests

@@ -1,7 +1,9 @@
-"""Command line of the build: `python -m varp split TABLE OUT_DIR` and `python -m varp ids TABLE`.
+"""Command line of the build: `python -m varp split TABLE OUT_DIR`, `python -m varp ids TABLE` and
+`python -m varp warm [PART ...]`.
 
 `split` writes one JSON file per row of an experiment table into OUT_DIR, rewriting only the rows
-that changed, so `make figures` reruns only their figures; `ids` prints the table's row ids.
+that changed, so `make figures` reruns only their figures; `ids` prints the table's row ids; `warm`
+compiles the numba loops of the parts named (`varp.warm`) so that the notebooks load them.
 """
 
 from __future__ import annotations
@@ -18,6 +20,11 @@ TABLES = {"kelly_experiments.csv": (KELLY_SCHEMA, KELLY_DESCRIPTIVE, "experiment
 
 
 def main(argv) -> None:
+    if argv[:1] == ["warm"]:
+        from .warm import warm
+
+        warm(argv[1:])
+        return
     if len(argv) >= 2 and argv[0] in ("split", "ids"):
         table = Path(argv[1])
         if table.name not in TABLES:
