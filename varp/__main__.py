@@ -14,6 +14,7 @@ from pathlib import Path
 from .kelly.setups import KELLY_DESCRIPTIVE, KELLY_SCHEMA
 from .mvarp.setups import SPHERE_SCHEMA
 from .tables import read_table, split_rows
+from .warm import warm
 
 TABLES = {"kelly_experiments.csv": (KELLY_SCHEMA, KELLY_DESCRIPTIVE, "experiment"),
           "sphere_experiments.csv": (SPHERE_SCHEMA, (), "panel")}
@@ -21,8 +22,6 @@ TABLES = {"kelly_experiments.csv": (KELLY_SCHEMA, KELLY_DESCRIPTIVE, "experiment
 
 def main(argv) -> None:
     if argv[:1] == ["warm"]:
-        from .warm import warm
-
         warm(argv[1:])
         return
     if len(argv) >= 2 and argv[0] in ("split", "ids"):

@@ -20,39 +20,37 @@ from dataclasses import replace
 
 import numpy as np
 
+from .kelly import compiled as kelly_compiled
+from .kelly.setups import kelly_setup
+from .mvarp import compiled as sphere_compiled
+from .mvarp.setups import sphere_setup
+from .swarm.model import simulate as swarm_simulate
+
 
 def warm_kelly() -> None:
     """The Kelly robot's loops: a trajectory by forward Euler and RK4, a batch of two starts."""
-    from .kelly import compiled
-    from .kelly.setups import kelly_setup
-
-    for method in compiled.METHODS:
+    for method in kelly_compiled.METHODS:
         setup = replace(kelly_setup("fig08", method=method), t_final=0.1)
-        compiled.trajectory(setup)
-        compiled.batch(setup, {"start_x": np.array([0.0, 0.5]), "start_y": np.array([0.0, 0.5])},
+        kelly_compiled.trajectory(setup)
+        kelly_compiled.batch(setup, {"start_x": np.array([0.0, 0.5]), "start_y": np.array([0.0, 0.5])},
                        arrival_radius=0.5, collision_radius=0.25, workers=1, progress=False)
 
 
 def warm_sphere() -> None:
     """The S^2 loops (eq 52 and the geodesic Heun step): a trajectory and a batch of two alphas."""
-    from .mvarp import compiled
-    from .mvarp.setups import sphere_setup
-
-    for method in compiled.METHODS:
+    for method in sphere_compiled.METHODS:
         setup = replace(sphere_setup("fig20a", method=method), steps=5)
-        compiled.trajectory(setup)
-        compiled.batch(setup, {"alpha": np.array([1.0, 2.0])}, arrival_radius=0.1, capture_radius=0.2,
+        sphere_compiled.trajectory(setup)
+        sphere_compiled.batch(setup, {"alpha": np.array([1.0, 2.0])}, arrival_radius=0.1, capture_radius=0.2,
                        collision_radius=0.05, steps=5, workers=1, progress=False)
 
 
 def warm_swarm() -> None:
     """The swarm's pair loops (eqs 1-2): every pair, and a cut-off with a cell list."""
-    from .swarm.model import simulate
-
     rng = np.random.default_rng(0)
     x0, v0 = rng.uniform(-1.0, 1.0, (6, 2)), np.zeros((6, 2))
     for cutoff in (None, 3.0):
-        simulate(x0, v0, 2, 0.01, alpha=1.0, beta=0.5, Ca=1.0, la=1.0, Cr=0.5, lr=0.5, cutoff=cutoff)
+        swarm_simulate(x0, v0, 2, 0.01, alpha=1.0, beta=0.5, Ca=1.0, la=1.0, Cr=0.5, lr=0.5, cutoff=cutoff)
 
 
 PARTS = {"kelly": warm_kelly, "sphere": warm_sphere, "swarm": warm_swarm}

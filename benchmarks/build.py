@@ -1,0 +1,76 @@
+"""How long `make figures` takes: every figure remade, then nothing changed, with each batch's cost.
+
+    .venv/bin/python benchmarks/build.py             # make clean, touch every source, make -j2 figures, again
+    .venv/bin/python benchmarks/build.py --jobs 1    # on one core
+    .venv/bin/python benchmarks/build.py --no-clean  # keep build/ (numba's cache, the split rows)
+
+The issue's measurement: `make clean` (build/ and numba's caches go), every file under varp/,
+notebooks/ and data/ touched, so that every figure is remade; then `make -jN figures`, timed; then
+`make figures` again with nothing changed. Each batch of figures prints its own seconds (`<==` lines
+of the Makefile); they are listed here longest first, beside their share of the budget (60 s for the
+paper's figures and the support study, 3 minutes for the whole build). The committed figures must
+come out byte-identical: `git status --short figures data` is printed at the end. The machine's load
+average is printed before and after: on a shared machine, a load above the number of cores makes
+every time longer.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BUDGET = 180.0
+LINE = re.compile(r"^<== (\S+): (\d+) (?:figures|files) in ([\d.]+) s")
+
+
+def run_make(args) -> tuple[float, str]:
+    t = time.perf_counter()
+    out = subprocess.run(["make", "--no-print-directory", *args], cwd=ROOT, capture_output=True, text=True)
+    elapsed = time.perf_counter() - t
+    if out.returncode:
+        sys.stdout.write(out.stdout[-3000:] + out.stderr[-3000:])
+        raise SystemExit(f"make {' '.join(args)} failed ({out.returncode})")
+    return elapsed, out.stdout + out.stderr
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--no-clean", action="store_true", help="keep build/ (and numba's caches)")
+    args = parser.parse_args(argv)
+    print(f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} (1 min) before")
+    if not args.no_clean:
+        run_make(["clean"])
+    now = time.time()
+    for folder in ("varp", "notebooks", "data"):
+        for path in (ROOT / folder).rglob("*"):
+            if path.is_file() and "__pycache__" not in path.parts:
+                os.utime(path, (now, now))
+    wall, log = run_make([f"-j{args.jobs}", "figures"])
+    batches = sorted(((float(s), name, int(n)) for name, n, s in
+                      (m.groups() for m in map(LINE.match, log.splitlines()) if m)), reverse=True)
+    print(f"make -j{args.jobs} figures, every figure remade: {wall:.1f} s "
+          f"({100 * wall / BUDGET:.0f} % of the {BUDGET:.0f} s budget); load average now "
+          f"{os.getloadavg()[0]:.2f}")
+    print(f"{'batch':<12} {'made':>5} {'seconds':>8} {'share of the sum':>17}")
+    total = sum(b[0] for b in batches)
+    for seconds, name, n in batches:
+        print(f"{name:<12} {n:>5} {seconds:8.1f} {100 * seconds / total:16.0f} %")
+    print(f"{'sum':<12} {'':>5} {total:8.1f}   (core-seconds of the notebook runs; wall {wall:.1f} s "
+          f"on {args.jobs} cores)")
+    noop, _ = run_make(["figures"])
+    print(f"make figures again, nothing changed: {noop:.2f} s")
+    status = subprocess.run(["git", "status", "--short", "figures", "data"], cwd=ROOT, capture_output=True,
+                            text=True).stdout
+    print("figures/ and data/ byte-identical to the commit" if not status.strip() else
+          f"changed by the build:\n{status}")
+
+
+if __name__ == "__main__":
+    main()
