@@ -1,16 +1,28 @@
 """Maps at the cost of their boundaries: a grid of runs computed coarse first, then refined only
-where neighbouring cells disagree.
+where neighbouring cells disagree, then every boundary traced cell by cell.
 
 A map of outcomes over two parameters (or start coordinates) is mostly large uniform regions
-separated by thin boundaries. `refine` computes the cells of a coarse lattice (every `coarse`-th
-cell along each axis, and the last), then, level by level, splits every block of the lattice whose
-labels disagree, and computes the new lattice points, down to single cells. A block whose corners,
-and the lattice points round it out to `margin` blocks, all carry one label is filled with that
-label without running it; its numeric columns are interpolated bilinearly from its corners. Cells
-known in advance to be special (`seeds`) are run first, so that a block holding one is refined.
+separated by thin boundaries. `refine` works in three steps.
 
-The result is the brute-force grid wherever a region is wider than the coarse lattice; what it can
-miss is an island narrower than the lattice that touches none of the points round it.
+1. Lattice. The cells of a coarse lattice (every `coarse`-th cell along each axis, and the last)
+   are run, with the cells known in advance to be special (`seeds`).
+2. Refinement. Level by level, every block of the lattice whose labels disagree is split and the
+   new lattice points in it are run, down to single cells; a block whose corners (and the lattice
+   points round it out to `margin` blocks) all carry one label is filled with that label without
+   running it, its numeric columns interpolated bilinearly from its corners. A new point on a side
+   of a split block whose two ends were run and agree takes their label the same way (that side is
+   a one-dimensional block whose corners agree).
+3. Trace. Every cell not run that touches a cell of another label, by a side or a corner, is run;
+   again, until none is left. Every boundary between two labels then runs between run cells, so a
+   boundary the lattice placed a cell off is moved to where it is, and a thread of one label one
+   cell wide, which the lattice crosses without seeing, is followed from where it touches a
+   boundary to its end. A run cell whose label differs from all eight of its neighbours' (an
+   island of one cell, not a seed) shows that islands narrower than the lattice exist round it,
+   where the lattice cannot see them: every cell within `coarse` cells of it is run, and the trace
+   goes on.
+
+What the result can still miss is an island narrower than the lattice that touches no lattice
+point, no boundary and no island of one cell within a lattice spacing of it.
 `benchmarks/maps.py` measures agreement and work against brute force on the report's maps.
 
 >>> import numpy as np
@@ -29,14 +41,18 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .._checks import positive_int
+from .._checks import flag, positive_int
+
+#: The offsets of a cell's eight neighbours: the four sharing a side, then the four sharing a corner.
+NEIGHBOURS = ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1))
 
 
 @dataclass
 class RefinedGrid:
     """`labels[i, j]` for every cell of an n x n grid; `computed[i, j]` where the cell was run (the
-    others were filled from a uniform block round them); `table` one row per cell (row-major), with
-    the evaluated rows where computed and the `numeric` columns interpolated elsewhere."""
+    others were filled from a uniform block or side round them); `table` one row per cell
+    (row-major), with the evaluated rows where computed and the `numeric` columns interpolated
+    elsewhere; `levels` the rounds of runs after the lattice (refinement levels, then trace rounds)."""
 
     labels: np.ndarray
     computed: np.ndarray
@@ -60,8 +76,9 @@ def _refined(points: list) -> list:
     return out + [points[-1]]
 
 
-def refine(n: int, evaluate, numeric=(), coarse: int = 8, margin: int = 1, seeds=()) -> RefinedGrid:
-    """Label an n x n grid adaptively.
+def refine(n: int, evaluate, numeric=(), coarse: int = 8, margin: int = 0, seeds=(),
+           trace: bool = True) -> RefinedGrid:
+    """Label an n x n grid adaptively (the module's steps 1-3).
 
     Parameters
     ----------
@@ -73,16 +90,20 @@ def refine(n: int, evaluate, numeric=(), coarse: int = 8, margin: int = 1, seeds
     numeric : sequence of str
         Columns of the table to interpolate into the cells that are not run.
     coarse : int
-        The coarse lattice's spacing, in cells (1: brute force).
+        The coarse lattice's spacing, in cells (1: brute force); also the radius round an island of
+        one cell within which every cell is run.
     margin : int
         How many blocks round a block must agree with it before it is filled (0: its corners only).
     seeds : sequence of int
         Cells (row-major indices) to run with the coarse lattice because they are known in advance
         to be special (a start inside an obstacle, say): a block holding a run cell whose label
         differs from its corners' is refined, so such islands are not filled over.
+    trace : bool
+        Trace the boundaries and the islands of one cell (step 3); False stops after step 2.
     """
     n = positive_int("n", n)
     coarse = positive_int("coarse", coarse)
+    flag("trace", trace)
     if margin not in (0, 1, 2):
         raise ValueError(f"margin must be 0, 1 or 2, got {margin!r}")
     labels = np.empty((n, n), dtype=object)
@@ -108,8 +129,10 @@ def refine(n: int, evaluate, numeric=(), coarse: int = 8, margin: int = 1, seeds
             for c in numeric:
                 values[c][rows, cols] = table[c].to_numpy(dtype=float)
 
+    seeded = np.zeros(n * n, dtype=bool)
+    seeded[np.asarray(seeds, dtype=int)] = True
     ys = xs = lattice(n, coarse)
-    run([(i, j) for i in ys for j in xs] + [divmod(int(k), n) for k in seeds])
+    run([(i, j) for i in ys for j in xs] + [divmod(int(k), n) for k in np.flatnonzero(seeded)])
     active = {(a, b) for a in range(len(ys) - 1) for b in range(len(xs) - 1)}
     levels = 0
     while active:
@@ -134,13 +157,32 @@ def refine(n: int, evaluate, numeric=(), coarse: int = 8, margin: int = 1, seeds
         for i0, i1, j0, j1 in split:
             rows = new_ys[pos_y[i0]:pos_y[i1] + 1]
             cols = new_xs[pos_x[j0]:pos_x[j1] + 1]
-            cells += [(i, j) for i in rows for j in cols]
+            # the block's corners are known (run, or taken from the ends of a side that agree)
+            cells += [(i, j) for i in rows for j in cols
+                      if not (i in (i0, i1) and j in (j0, j1))
+                      and not _side_agrees(labels, known, computed, values, i, j, i0, i1, j0, j1)]
             active |= {(p, q) for p in range(pos_y[i0], pos_y[i1]) for q in range(pos_x[j0], pos_x[j1])}
         run(cells)
         # lattice points of the finer level that lie in filled blocks carry the fill's label already
         ys, xs = new_ys, new_xs
     if not known.all():   # every cell is a corner of some block or inside a filled one
         raise AssertionError("refine left cells unlabelled")
+    islands = seeded.reshape(n, n).copy()    # islands already answered (seeds need no answer)
+    while trace:
+        suspects = _touching_another(labels) & ~computed
+        if not suspects.any():
+            found = _islands(labels) & computed & ~islands
+            if not found.any():
+                break
+            islands |= found
+            i, j = np.ogrid[0:n, 0:n]
+            for a, b in zip(*np.nonzero(found)):
+                suspects |= (i - a) ** 2 + (j - b) ** 2 <= coarse ** 2
+            suspects &= ~computed
+            if not suspects.any():
+                continue
+        levels += 1
+        run(list(zip(*np.nonzero(suspects))))
     table = None
     if tables:
         table = pd.concat(tables).sort_index().reindex(range(n * n))
@@ -148,6 +190,50 @@ def refine(n: int, evaluate, numeric=(), coarse: int = 8, margin: int = 1, seeds
             table[c] = values[c].ravel()
         table["computed"] = computed.ravel()
     return RefinedGrid(labels=labels, computed=computed, table=table, levels=levels)
+
+
+def _side_agrees(labels, known, computed, values, i, j, i0, i1, j0, j1) -> bool:
+    """For a new point (i, j) of the split block [i0, i1] x [j0, j1]: True if it lies on a side of
+    the block whose two ends were run and agree; it then takes their label (unless it is known
+    already) and its numeric columns are interpolated linearly between them."""
+    if i in (i0, i1):
+        ends, t = ((i, j0), (i, j1)), (j - j0) / (j1 - j0)
+    elif j in (j0, j1):
+        ends, t = ((i0, j), (i1, j)), (i - i0) / (i1 - i0)
+    else:
+        return False
+    if not (computed[ends[0]] and computed[ends[1]] and labels[ends[0]] == labels[ends[1]]):
+        return False
+    if not known[i, j]:
+        labels[i, j] = labels[ends[0]]
+        for v in values.values():
+            v[i, j] = (1 - t) * v[ends[0]] + t * v[ends[1]]
+        known[i, j] = True
+    return True
+
+
+def _neighbour_slices(di: int, dj: int, n: int) -> tuple:
+    """(cells, their neighbours at offset (di, dj)): the two slices of an n x n grid that pair them."""
+    return ((slice(max(0, -di), n - max(0, di)), slice(max(0, -dj), n - max(0, dj))),
+            (slice(max(0, di), n - max(0, -di)), slice(max(0, dj), n - max(0, -dj))))
+
+
+def _touching_another(labels) -> np.ndarray:
+    """The cells that share a side or a corner with a cell of another label."""
+    out = np.zeros(labels.shape, dtype=bool)
+    for di, dj in NEIGHBOURS:
+        cell, other = _neighbour_slices(di, dj, labels.shape[0])
+        out[cell] |= labels[other] != labels[cell]
+    return out
+
+
+def _islands(labels) -> np.ndarray:
+    """The cells whose label differs from all of their neighbours' (islands of one cell)."""
+    alike = np.zeros(labels.shape, dtype=bool)
+    for di, dj in NEIGHBOURS:
+        cell, other = _neighbour_slices(di, dj, labels.shape[0])
+        alike[cell] |= labels[other] == labels[cell]
+    return ~alike
 
 
 def _fill(labels, known, values, i0, i1, j0, j1) -> None:
