@@ -7,10 +7,13 @@ S^2, the pair repulsion keeping agents apart, and every bad input refused by nam
 import numpy as np
 import pytest
 
+from varp.fleets import sphere_loop
+from varp.fleets.setups import spacing_overrides, sphere_fleet_rows, sphere_fleet_setup
 from varp.manifolds import Euclidean, Sphere, aimed_velocity, latlon_to_point
 from varp.mvarp import fleet, model
 from varp.mvarp.model import control_field
 from varp.potentials import Source
+from varp.studies.support import draw_values, read_priors
 
 S2 = Sphere(2)
 R2 = Euclidean(2)
@@ -200,3 +203,41 @@ def test_memory_check_counts_every_agent(monkeypatch):
 def test_pair_magnitude_and_length_are_required():
     with pytest.raises(TypeError, match="Cr_pair"):
         fleet.simulate(S2, SOURCES, STARTS, VELS, alpha=1.0, mu=4.0, steps=1, lr_pair=0.1)
+
+
+# --- the batched twin (varp.fleets.sphere_loop) ---------------------------------------------------------
+
+def assert_same_table(a, b):
+    assert list(a.columns) == list(b.columns) and list(a.dtypes) == list(b.dtypes)
+    np.testing.assert_array_equal(a.to_numpy(), b.to_numpy())
+
+
+@pytest.mark.parametrize("pair", [dict(Cr_pair=1.0, lr_pair=0.1), dict(Ca_pair=0.5, la_pair=0.3, Cr_pair=2.0, lr_pair=0.1),
+                                  dict(Cr_pair=0.0, lr_pair=0.1)])
+def test_batched_twin_is_the_reference_bit_for_bit(pair):
+    a = sphere_loop.simulate(S2, SOURCES, STARTS, VELS, h=0.01, **KW, **pair)
+    b = fleet.simulate(S2, SOURCES, STARTS, VELS, h=0.01, **KW, **pair)
+    assert_same_table(a, b)
+
+
+def test_batched_twin_is_the_reference_on_drawn_formations():
+    row = sphere_fleet_rows()["sphere_fleet"]
+    priors = read_priors("sphere_fleet")
+    for seed in (None, 0, 7):
+        over = {"steps": 400} if seed is None else {**spacing_overrides(row, draw_values(priors, seed)), "steps": 400}
+        setup = sphere_fleet_setup("sphere_fleet", over)
+        assert_same_table(setup.simulate(), setup.simulate(batched=False))
+
+
+def test_batched_twin_refuses_or_declines_where_the_reference_refuses():
+    x0 = latlon_to_point([0.0, 10.0], [0.0, 0.0])
+    far = Source(tuple(-x0[0]), Ca=1.0, la=0.5)       # the first agent starts at its antipode
+    kw = dict(alpha=1.0, mu=4.0, steps=5, h=0.01, Cr_pair=1.0, lr_pair=0.1)
+    with pytest.raises(ValueError, match="antipodal"):
+        sphere_loop.simulate(S2, [far], x0, np.zeros((2, 3)), **kw)      # the reference's own checks
+    # a step the reference would refuse (a point off the sphere, a velocity not tangent): declined
+    assert sphere_loop._off(S2, x0 * 1.01)
+    assert sphere_loop._off(S2, x0, np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]))
+    assert not sphere_loop._off(S2, x0, np.array([[0.0, 1.0, 0.0], [0.0, 1.0, 0.0]]))
+    # a plane fleet is not the twin's: it declines, and the caller runs the reference
+    assert sphere_loop.simulate(R2, PLANE_SOURCES, [[0.0, 0.0], [0.5, 0.5]], np.zeros((2, 2)), **kw) is None

@@ -149,6 +149,21 @@ def references(claims: list[dict]) -> set:
     return {c["reference"] for c in claims if c["reference"]}
 
 
+def metrics_read(claims: list[dict], experiments) -> dict:
+    """{experiment: the metrics the claims read of it}, for each of `experiments` in order: a claim
+    reads its metric of its experiment and, if comparative, of its reference.
+
+    >>> metrics_read([dict(experiment="a", metric="m", reference="b")], ["a", "b"])
+    {'a': ['m'], 'b': ['m']}
+    """
+    out = {e: [] for e in experiments}
+    for c in claims:
+        for e in (c["experiment"], c["reference"]):
+            if e and c["metric"] not in out[e]:
+                out[e].append(c["metric"])
+    return out
+
+
 def sig(x, digits: int = 4):
     """Round to `digits` significant figures, so printed numbers do not depend on a CPU's last bits."""
     if isinstance(x, bool) or x is None:

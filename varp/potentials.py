@@ -209,9 +209,19 @@ def potential(sources: Sequence[Source], points) -> np.ndarray:
     pts = _points(points, sources)
     total = np.zeros(pts.shape[:-1])
     for s in sources:
-        d = np.linalg.norm(pts - np.asarray(s.position), axis=-1)
-        total = total + profile(d, s.Ca, s.la, s.Cr, s.lr)
+        total = total + profile(_distance(pts, s.position), s.Ca, s.la, s.Cr, s.lr)
     return total
+
+
+def _distance(pts: np.ndarray, q) -> np.ndarray:
+    """|z - q| for every point z of `pts` (shape (..., k)): `np.linalg.norm(pts - q, axis=-1)`, in
+    the plane as sqrt(dx dx + dy dy), the same sum of the same squares without the (..., 2) array
+    of squares and its reduction (so the same numbers, bit for bit; tests/test_potentials.py)."""
+    if pts.shape[-1] != 2:
+        return np.linalg.norm(pts - np.asarray(q), axis=-1)
+    dx = pts[..., 0] - q[0]
+    dy = pts[..., 1] - q[1]
+    return np.sqrt(dx * dx + dy * dy)
 
 
 def gradient(sources: Sequence[Source], points) -> np.ndarray:

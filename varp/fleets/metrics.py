@@ -21,8 +21,7 @@ import math
 
 import numpy as np
 
-from ..kelly import fleet
-from ..kelly.metrics import arrival_index, distance_to, lateral_deviation, turns_about
+from ..kelly.metrics import arrival_index, distance_to, lateral_deviation, turns_about, wanted
 from ..manifolds import Sphere
 from ..mvarp import fleet as mvarp_fleet
 from ..swarm.model import angular_momentum
@@ -30,15 +29,24 @@ from ..swarm.model import angular_momentum
 NAN = float("nan")
 
 
-def metrics(run, setup, settings: dict) -> dict:
-    """Every metric of data/fleet_claims.csv, from one run of `setup`."""
+#: The metrics of `metrics` and of `sphere_metrics`, by name (what `names` may ask for).
+METRICS = ("min_target_distance", "arrival_time", "turns_after_arrival", "ends_on_start_side",
+           "min_pair_distance", "min_pair_distance_over_lr", "M", "thrust_outside_limits_share",
+           "max_thrust", "min_thrust", "max_excess")
+SPHERE_METRICS = ("min_target_distance", "min_pair_distance", "min_pair_distance_over_lr")
+
+
+def metrics(run, setup, settings: dict, names=None) -> dict:
+    """Every metric of data/fleet_claims.csv, from one run of `setup`; with `names`, only those
+    (the same numbers, bit for bit)."""
+    names, want = wanted(names, METRICS)
     n = setup.n
     h = setup.h
     Z = run[["x", "y"]].to_numpy().reshape(-1, n, 2)
-    V = run[["u", "v"]].to_numpy().reshape(-1, n, 2)
     F = run[["FR", "FL"]].to_numpy().reshape(-1, n, 2)
     t = run["t"].to_numpy()[::n]
     closest, arrivals, turns, start_side = [], [], [], []
+    obstacles = [o for o in setup.obstacles if o not in setup.walls]
     for i, target in enumerate(setup.targets):
         q = target.position
         d = distance_to(Z[:, i, 0], Z[:, i, 1], q)
@@ -46,41 +54,62 @@ def metrics(run, setup, settings: dict) -> dict:
         ia = arrival_index(d, settings["arrival_radius"])
         arrivals.append(float(t[ia]) if ia is not None else NAN)
         if ia is not None:
-            settle = min(ia + int(round(settings["settle_time"] / h)), len(t) - 1)
-            turns.append(abs(turns_about(Z[settle:, i, 0], Z[settle:, i, 1], q)))
+            if want("turns_after_arrival"):
+                settle = min(ia + int(round(settings["settle_time"] / h)), len(t) - 1)
+                turns.append(abs(turns_about(Z[settle:, i, 0], Z[settle:, i, 1], q)))
         else:
             turns.append(NAN)
-        obstacles = [o for o in setup.obstacles if o not in setup.walls]
         if len(obstacles) > 1:
             a, b = obstacles[0].position, obstacles[-1].position
             side = lateral_deviation(np.array([Z[0, i, 0], Z[-1, i, 0]]), np.array([Z[0, i, 1], Z[-1, i, 1]]), a, b)
             start_side.append(float(np.sign(side[0]) == np.sign(side[1])))
     out = {"min_target_distance": max(closest),                       # the worst robot's closest approach
            "arrival_time": max(arrivals) if all(math.isfinite(a) for a in arrivals) else NAN,
-           "turns_after_arrival": min(turns) if all(math.isfinite(x) for x in turns) else NAN,
            "ends_on_start_side": max(start_side) if start_side else NAN}
-    pair = fleet.pair_distance(run)
-    out["min_pair_distance"] = float(pair.min())
-    out["min_pair_distance_over_lr"] = out["min_pair_distance"] / setup.pair[3]
-    tail = slice(len(t) - max(2, len(t) // 10), len(t))
-    out["M"] = float(np.mean(angular_momentum(Z[tail], V[tail]))) if n > 1 else NAN
+    if want("turns_after_arrival"):
+        out["turns_after_arrival"] = min(turns) if all(math.isfinite(x) for x in turns) else NAN
+    if want("min_pair_distance", "min_pair_distance_over_lr"):
+        out["min_pair_distance"] = closest_pair(Z)
+        out["min_pair_distance_over_lr"] = out["min_pair_distance"] / setup.pair[3]
+    if want("M"):
+        V = run[["u", "v"]].to_numpy().reshape(-1, n, 2)
+        tail = slice(len(t) - max(2, len(t) // 10), len(t))
+        out["M"] = float(np.mean(angular_momentum(Z[tail], V[tail]))) if n > 1 else NAN
     limit = setup.row["fan_limit"]
     outside = (F < 0.0) | (F > limit)
     out["thrust_outside_limits_share"] = float(outside.any(axis=2).mean())
     out["max_thrust"] = float(F.max())
     out["min_thrust"] = float(F.min())
     out["max_excess"] = float(max(F.max() - limit, -F.min(), 0.0))
-    return out
+    return out if names is None else {k: out[k] for k in METRICS if k in names}
 
 
-def sphere_metrics(run, setup) -> dict:
+def closest_pair(Z) -> float:
+    """The smallest distance between two robots over a whole run, Z of shape (steps, N, 2) (inf for
+    a lone robot): `varp.kelly.fleet.pair_distance`'s minimum, pair by pair (the same numbers: each
+    distance is the same norm of the same difference) instead of all N^2 pairs of every step at once.
+
+    >>> closest_pair(np.array([[[0.0, 0.0], [3.0, 4.0], [0.0, 6.0]]]))
+    5.0
+    """
+    n = Z.shape[1]
+    best = math.inf
+    for i in range(n):
+        for j in range(i + 1, n):
+            best = min(best, float(np.linalg.norm(Z[:, i, :] - Z[:, j, :], axis=-1).min()))
+    return best
+
+
+def sphere_metrics(run, setup, names=None) -> dict:
     """The metrics of data/sphere_fleet_claims.csv from one S^2 fleet run: the worst agent's closest
     approach to the target (rad) and the closest pair over the pair potential's l_r."""
+    names, _ = wanted(names, SPHERE_METRICS)
     S2 = Sphere(2)
     n = setup.n
     X = run[["x1", "x2", "x3"]].to_numpy().reshape(-1, n, 3)
     q = np.asarray(setup.target.position)
     closest = [float(S2.dist(X[:, i], q).min()) for i in range(n)]
     pair = mvarp_fleet.pair_distance(S2, run)
-    return {"min_target_distance": max(closest), "min_pair_distance": float(pair.min()),
-            "min_pair_distance_over_lr": float(pair.min()) / setup.row["lr_pair"]}
+    out = {"min_target_distance": max(closest), "min_pair_distance": float(pair.min()),
+           "min_pair_distance_over_lr": float(pair.min()) / setup.row["lr_pair"]}
+    return out if names is None else {k: out[k] for k in SPHERE_METRICS if k in names}

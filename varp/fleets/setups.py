@@ -23,6 +23,7 @@ from ..mvarp import fleet as mvarp_fleet
 from ..paths import DATA
 from ..potentials import Source
 from ..tables import pick, read_table, spread, with_overrides
+from . import sphere_loop
 
 FLEET_TABLE = DATA / "fleet_experiments.csv"
 FLEET_SCHEMA = {
@@ -165,11 +166,15 @@ class SphereFleetSetup:
     def n(self) -> int:
         return len(self.x0)
 
-    def simulate(self):
+    def simulate(self, batched: bool = True):
+        """The fleet's run (`varp.mvarp.fleet.simulate`); `batched`: by its all-agents-at-once twin
+        `varp.fleets.sphere_loop.simulate` (the same numbers, bit for bit), the reference where the
+        twin declines (a state the reference refuses, which it then names)."""
         r = self.row
-        return mvarp_fleet.simulate(Sphere(2), [self.target], self.x0, self.v0, r["alpha"], r["mu"], r["steps"],
-                                    r["h"], Ca_pair=r["Ca_pair"], la_pair=r["la_pair"], Cr_pair=r["Cr_pair"],
-                                    lr_pair=r["lr_pair"])
+        args = (Sphere(2), [self.target], self.x0, self.v0, r["alpha"], r["mu"], r["steps"], r["h"])
+        pair = dict(Ca_pair=r["Ca_pair"], la_pair=r["la_pair"], Cr_pair=r["Cr_pair"], lr_pair=r["lr_pair"])
+        run = sphere_loop.simulate(*args, **pair) if batched else None
+        return mvarp_fleet.simulate(*args, **pair) if run is None else run
 
 
 def sphere_fleet_rows(path=SPHERE_FLEET_TABLE) -> dict:

@@ -182,15 +182,48 @@ def plot_extent(setup, run=None, margin: float = 2.0) -> tuple:
     return (min(xs) - margin, max(xs) + margin, min(ys) - margin, max(ys) + margin)
 
 
-def metrics(run, setup, settings: dict) -> dict:
-    """Every metric the Kelly claims use, computed from one run (a `kelly.simulate` DataFrame)."""
+#: The metrics of `metrics`, by name (what `names` may ask for).
+METRICS = (
+    "min_target_distance", "arrival_time", "heading_range_before_arrival_deg", "fan_mismatch_before_arrival",
+    "fan_mismatch_over_alpha", "peak_thrust_before_arrival", "steering_effort_before_arrival",
+    "time_of_peak_right_lead", "turns_after_arrival", "max_distance_after_arrival",
+    "thrust_peak_ratio_before_after", "orbit_radius", "orbit_radius_cv", "thrust_spread_final",
+    "thrust_spread_final_over_alpha", "thrust_reversal_share", "mean_thrust", "peak_thrust", "min_thrust",
+    "peak_steering", "thrust_variation_rate", "path_length", "turning_per_metre", "max_path_offset",
+    "turning_per_length_common", "bend_onset_time", "bend_direction", "heading_range_on_approach_deg",
+    "initial_turn_direction", "wrap_drops_before_arrival", "wrap_rises_before_arrival", "bulge_height",
+    "bulge_height_shown", "bulge_area", "closest_obstacle", "closest_obstacle_over_lr", "ends_on_start_side",
+    "barrier_crossings")
+
+
+def wanted(names, known: tuple):
+    """`names` checked against the `known` metrics, as a set (None: all of them), and a test
+    want(*some) -> whether any of `some` is asked for."""
+    if names is None:
+        return None, lambda *some: True
+    names = set(names)
+    unknown = sorted(names.difference(known))
+    if unknown:
+        raise ValueError(f"unknown metrics {unknown}; known: {', '.join(known)}")
+    return names, lambda *some: not names.isdisjoint(some)
+
+
+def metrics(run, setup, settings: dict, names=None) -> dict:
+    """Every metric the Kelly claims use, computed from one run (a `kelly.simulate` DataFrame).
+
+    With `names`, only those (and what they are computed from) are computed and returned: the same
+    numbers, bit for bit, as the full dict's (the support study asks for the ones its claims read).
+    """
+    names, want = wanted(names, METRICS)
     t = run["t"].to_numpy()
     x = run["x"].to_numpy()
     y = run["y"].to_numpy()
     FR = run["FR"].to_numpy()
     FL = run["FL"].to_numpy()
     theta_w = run["theta"].to_numpy()
-    theta = unwrapped(theta_w)
+    if want("heading_range_before_arrival_deg", "turning_per_metre", "turning_per_length_common",
+            "heading_range_on_approach_deg", "initial_turn_direction"):
+        theta = unwrapped(theta_w)
     steer = FR - FL
     q = setup.target.position
     dT = distance_to(x, y, q)
@@ -202,26 +235,33 @@ def metrics(run, setup, settings: dict) -> dict:
     arrived = ia is not None
     out["arrival_time"] = float(t[ia]) if arrived else NAN
     before = slice(0, ia if arrived and ia > 0 else len(t))
-    out["heading_range_before_arrival_deg"] = math.degrees(value_range(theta[before]))
-    out["fan_mismatch_before_arrival"] = float(np.max(np.abs(steer[before])))
-    out["fan_mismatch_over_alpha"] = out["fan_mismatch_before_arrival"] / setup.alpha
-    out["peak_thrust_before_arrival"] = float(np.max(np.maximum(np.abs(FR[before]),
-                                                                np.abs(FL[before]))))
+    if want("heading_range_before_arrival_deg"):
+        out["heading_range_before_arrival_deg"] = math.degrees(value_range(theta[before]))
+    if want("fan_mismatch_before_arrival", "fan_mismatch_over_alpha"):
+        out["fan_mismatch_before_arrival"] = float(np.max(np.abs(steer[before])))
+        out["fan_mismatch_over_alpha"] = out["fan_mismatch_before_arrival"] / setup.alpha
+    if want("peak_thrust_before_arrival", "thrust_peak_ratio_before_after"):
+        out["peak_thrust_before_arrival"] = float(np.max(np.maximum(np.abs(FR[before]),
+                                                                    np.abs(FL[before]))))
     # Steering effort on the way: the integral of |F_R - F_L| dt up to arrival (N s).
-    out["steering_effort_before_arrival"] = float(np.sum(np.abs(steer[before])) * h)
+    if want("steering_effort_before_arrival"):
+        out["steering_effort_before_arrival"] = float(np.sum(np.abs(steer[before])) * h)
     # The right fan's lead over the left (F_R - F_L > 0 turns the robot left) peaks when?
-    out["time_of_peak_right_lead"] = float(t[before][np.argmax(steer[before])])
+    if want("time_of_peak_right_lead"):
+        out["time_of_peak_right_lead"] = float(t[before][np.argmax(steer[before])])
 
     # After arrival: the orbit. Skip a settling time so the first overshoot does not count.
     if arrived:
         settle = ia + int(round(settings["settle_time"] / h))
         after = slice(min(settle, len(t) - 1), len(t))
-        out["turns_after_arrival"] = abs(turns_about(x[after], y[after], q))
+        if want("turns_after_arrival"):
+            out["turns_after_arrival"] = abs(turns_about(x[after], y[after], q))
         out["max_distance_after_arrival"] = float(dT[after].max())
         window = max(2, int(round(settings["orbit_window"] / h)))
         tail = dT[max(after.start, len(t) - window):]
-        peak_after = float(np.max(np.maximum(np.abs(FR[ia:]), np.abs(FL[ia:]))))
-        out["thrust_peak_ratio_before_after"] = out["peak_thrust_before_arrival"] / peak_after
+        if want("thrust_peak_ratio_before_after"):
+            peak_after = float(np.max(np.maximum(np.abs(FR[ia:]), np.abs(FL[ia:]))))
+            out["thrust_peak_ratio_before_after"] = out["peak_thrust_before_arrival"] / peak_after
         out["orbit_radius"] = float(tail.mean())
         out["orbit_radius_cv"] = coefficient_of_variation(tail)
     else:
@@ -232,53 +272,68 @@ def metrics(run, setup, settings: dict) -> dict:
     final = slice(len(t) - max(2, int(round(settings["final_window"] / h))), len(t))
     out["thrust_spread_final"] = max(value_range(FR[final]), value_range(FL[final]))
     out["thrust_spread_final_over_alpha"] = out["thrust_spread_final"] / setup.alpha
-    out["thrust_reversal_share"] = 0.5 * (reversal_share(FR) + reversal_share(FL))
-    out["mean_thrust"] = float(np.mean(0.5 * (FR + FL)))
-    out["peak_thrust"] = float(np.max(np.maximum(np.abs(FR), np.abs(FL))))
+    if want("thrust_reversal_share"):
+        out["thrust_reversal_share"] = 0.5 * (reversal_share(FR) + reversal_share(FL))
+    if want("mean_thrust"):
+        out["mean_thrust"] = float(np.mean(0.5 * (FR + FL)))
+    if want("peak_thrust"):
+        out["peak_thrust"] = float(np.max(np.maximum(np.abs(FR), np.abs(FL))))
     out["min_thrust"] = float(min(FR.min(), FL.min()))
-    out["peak_steering"] = float(np.max(np.abs(steer)))
-    out["thrust_variation_rate"] = float((np.sum(np.abs(np.diff(FR))) + np.sum(np.abs(np.diff(FL))))
-                                         / (2.0 * (t[-1] - t[0])))
-    length = path_length(x, y)
-    out["path_length"] = length
-    out["turning_per_metre"] = total_turning(theta) / length if length > 0 else NAN
-    out["max_path_offset"] = float(np.max(np.abs(lateral_deviation(x, y, setup.start, q))))
+    if want("peak_steering"):
+        out["peak_steering"] = float(np.max(np.abs(steer)))
+    if want("thrust_variation_rate"):
+        out["thrust_variation_rate"] = float((np.sum(np.abs(np.diff(FR))) + np.sum(np.abs(np.diff(FL))))
+                                             / (2.0 * (t[-1] - t[0])))
+    if want("path_length", "turning_per_metre"):
+        length = path_length(x, y)
+        out["path_length"] = length
+        if want("turning_per_metre"):
+            out["turning_per_metre"] = total_turning(theta) / length if length > 0 else NAN
+    if want("max_path_offset"):
+        out["max_path_offset"] = float(np.max(np.abs(lateral_deviation(x, y, setup.start, q))))
     # Turning per metre over the window every run of the table has (the first common_window s).
-    common = slice(0, min(len(t), int(round(settings["common_window"] / h)) + 1))
-    length_common = path_length(x[common], y[common])
-    out["turning_per_length_common"] = (total_turning(theta[common]) / length_common
-                                        if length_common > 0 else NAN)
+    if want("turning_per_length_common"):
+        common = slice(0, min(len(t), int(round(settings["common_window"] / h)) + 1))
+        length_common = path_length(x[common], y[common])
+        out["turning_per_length_common"] = (total_turning(theta[common]) / length_common
+                                            if length_common > 0 else NAN)
 
     # The bend: the first time the fans disagree by more than a set fraction of alpha.
-    ib = first_index(np.abs(steer) > settings["bend_fraction"] * setup.alpha)
-    out["bend_onset_time"] = float(t[ib]) if ib is not None else NAN
-    out["bend_direction"] = float(np.sign(steer[ib])) if ib is not None else NAN
+    if want("bend_onset_time", "bend_direction", "heading_range_on_approach_deg"):
+        ib = first_index(np.abs(steer) > settings["bend_fraction"] * setup.alpha)
+        out["bend_onset_time"] = float(t[ib]) if ib is not None else NAN
+        out["bend_direction"] = float(np.sign(steer[ib])) if ib is not None else NAN
     # The approach: up to the first of the bend's onset and the arrival. An event at the first row
     # ends nothing (as for `before` above): fans that disagree from the start turn the robot at once,
     # and that turn belongs to its approach, which then runs on to the arrival.
-    ends = [i for i in (ib, ia) if i is not None and i > 0]
-    out["heading_range_on_approach_deg"] = math.degrees(value_range(theta[:min(ends) if ends else len(t)]))
+    if want("heading_range_on_approach_deg"):
+        ends = [i for i in (ib, ia) if i is not None and i > 0]
+        out["heading_range_on_approach_deg"] = math.degrees(value_range(theta[:min(ends) if ends else len(t)]))
 
     # The first turn of the heading: its sign (+1 counter-clockwise) and the wraps of theta.
-    it = first_index(np.abs(theta - theta[0]) > math.radians(settings["turn_detect_deg"]))
-    out["initial_turn_direction"] = float(np.sign(theta[it] - theta[0])) if it is not None else 0.0
+    if want("initial_turn_direction"):
+        it = first_index(np.abs(theta - theta[0]) > math.radians(settings["turn_detect_deg"]))
+        out["initial_turn_direction"] = float(np.sign(theta[it] - theta[0])) if it is not None else 0.0
     out["wrap_drops_before_arrival"] = float(wrap_drops(theta_w[before]))
     out["wrap_rises_before_arrival"] = float(wrap_rises(theta_w[before]))
 
-    bulge, V, cell = _potential_grids(setup, plot_extent(setup, margin=4.0))
-    out["bulge_height"] = float(bulge.max())
-    out["bulge_height_shown"] = bulge_height_shown(bulge, V) if setup.obstacles else NAN
-    out["bulge_area"] = float(np.count_nonzero(bulge > settings["bulge_level"]) * cell)
+    if want("bulge_height", "bulge_height_shown", "bulge_area"):
+        bulge, V, cell = _potential_grids(setup, plot_extent(setup, margin=4.0))
+        out["bulge_height"] = float(bulge.max())
+        out["bulge_height_shown"] = bulge_height_shown(bulge, V) if setup.obstacles else NAN
+        out["bulge_area"] = float(np.count_nonzero(bulge > settings["bulge_level"]) * cell)
     if setup.obstacles:
-        clear = [float(distance_to(x, y, o.position).min()) for o in setup.obstacles]
-        out["closest_obstacle"] = min(clear)
-        out["closest_obstacle_over_lr"] = min(c / o.lr for c, o in zip(clear, setup.obstacles))
+        if want("closest_obstacle", "closest_obstacle_over_lr"):
+            clear = [float(distance_to(x, y, o.position).min()) for o in setup.obstacles]
+            out["closest_obstacle"] = min(clear)
+            out["closest_obstacle_over_lr"] = min(c / o.lr for c, o in zip(clear, setup.obstacles))
         first, last = setup.obstacles[0].position, setup.obstacles[-1].position
         if first != last:  # a row of obstacles: which side of its line does the run end on?
             side = lateral_deviation(np.array([setup.start[0], x[-1]]),
                                        np.array([setup.start[1], y[-1]]), first, last)
             out["ends_on_start_side"] = float(np.sign(side[0]) == np.sign(side[1]))
-            out["barrier_crossings"] = float(segment_crossings(x, y, first, last))
+            if want("barrier_crossings"):
+                out["barrier_crossings"] = float(segment_crossings(x, y, first, last))
         else:
             out["ends_on_start_side"] = NAN
             out["barrier_crossings"] = NAN
@@ -286,4 +341,4 @@ def metrics(run, setup, settings: dict) -> dict:
         for k in ("closest_obstacle", "closest_obstacle_over_lr",
                   "ends_on_start_side", "barrier_crossings"):
             out[k] = NAN
-    return out
+    return out if names is None else {k: out[k] for k in METRICS if k in names}

@@ -37,11 +37,32 @@ import math
 import numpy as np
 import pandas as pd
 
-from ..kelly.metrics import crossing_points
+from ..kelly.metrics import crossing_points, wanted
 from ..manifolds import Manifold, Sphere, latlon_to_point, quarter_turn
 
 
+class _Arrays:
+    """A run's columns as arrays, read once from its DataFrame: what `metrics` hands the measures
+    below, which otherwise read the same columns from the table again for every measure."""
+
+    __slots__ = ("X", "V", "steps")
+
+    def __init__(self, run: pd.DataFrame):
+        self.X = positions(run)
+        self.V = velocities(run)
+        self.steps = run["step"].to_numpy()
+
+    def __len__(self) -> int:
+        return len(self.steps)
+
+
+def _steps(run) -> np.ndarray:
+    return run.steps if isinstance(run, _Arrays) else run["step"].to_numpy()
+
+
 def _k(run: pd.DataFrame) -> int:
+    if isinstance(run, _Arrays):
+        return run.X.shape[1]
     if not isinstance(run, pd.DataFrame):
         raise ValueError(f"run must be a pandas DataFrame from varp.mvarp.simulate, got {type(run).__name__}")
     k = 0
@@ -54,12 +75,16 @@ def _k(run: pd.DataFrame) -> int:
 
 def positions(run: pd.DataFrame) -> np.ndarray:
     """The states x^k as an array of shape (rows, k)."""
+    if isinstance(run, _Arrays):
+        return run.X
     k = _k(run)
     return run[[f"x{i}" for i in range(1, k + 1)]].to_numpy(dtype=float)
 
 
 def velocities(run: pd.DataFrame) -> np.ndarray:
     """The velocities v^k as an array of shape (rows, k)."""
+    if isinstance(run, _Arrays):
+        return run.V
     k = _k(run)
     return run[[f"v{i}" for i in range(1, k + 1)]].to_numpy(dtype=float)
 
@@ -81,7 +106,7 @@ def _point(manifold: Manifold, point, name: str = "point") -> np.ndarray:
 
 def _rows_from(run: pd.DataFrame, start) -> np.ndarray:
     """Boolean mask of the rows with step >= start (start None or 0: every row)."""
-    steps = run["step"].to_numpy()
+    steps = _steps(run)
     if start is None:
         return np.ones(len(steps), dtype=bool)
     return steps >= start
@@ -97,7 +122,7 @@ def first_arrival(run: pd.DataFrame, point, radius: float, manifold: Manifold | 
     """The first step at which d(x^k, point) <= radius, or None if it never comes that close."""
     d = distance_to(run, point, manifold)
     hit = np.flatnonzero(d <= radius)
-    return int(run["step"].iloc[hit[0]]) if hit.size else None
+    return int(_steps(run)[hit[0]]) if hit.size else None
 
 
 def capture_step(run: pd.DataFrame, point, radius: float, manifold: Manifold | None = None) -> int | None:
@@ -108,10 +133,10 @@ def capture_step(run: pd.DataFrame, point, radius: float, manifold: Manifold | N
     d = distance_to(run, point, manifold)
     outside = np.flatnonzero(d > radius)
     if outside.size == 0:
-        return int(run["step"].iloc[0])
+        return int(_steps(run)[0])
     if outside[-1] == len(d) - 1:
         return None
-    return int(run["step"].iloc[outside[-1] + 1])
+    return int(_steps(run)[outside[-1] + 1])
 
 
 def closest_approach(run: pd.DataFrame, point, manifold: Manifold | None = None,
@@ -120,9 +145,9 @@ def closest_approach(run: pd.DataFrame, point, manifold: Manifold | None = None,
     d = distance_to(run, point, manifold)
     mask = _rows_from(run, start)
     if not mask.any():
-        raise ValueError(f"start = {start!r} is past the last step {int(run['step'].iloc[-1])}")
+        raise ValueError(f"start = {start!r} is past the last step {int(_steps(run)[-1])}")
     i = np.flatnonzero(mask)[np.argmin(d[mask])]
-    return float(d[i]), int(run["step"].iloc[i])
+    return float(d[i]), int(_steps(run)[i])
 
 
 def fraction_near(run: pd.DataFrame, point, radius: float, manifold: Manifold | None = None,
@@ -302,12 +327,28 @@ def _flag(value) -> float:
     return 1.0 if value else 0.0
 
 
-def metrics(run, setup, settings: dict) -> dict:
-    """Every metric the sphere claims use, computed from one run (an `mvarp.simulate` DataFrame)."""
+#: The metrics of `metrics`, by name (what `names` may ask for).
+METRICS = (
+    "min_target_distance", "arrival_step", "captured", "orbit_radius", "fraction_near",
+    "median_distance_second_half", "coverage", "visits", "visit_rate", "max_offset_before_arrival_deg",
+    "max_path_offset", "turns_after_arrival", "turn_rate_after_arrival", "winding_second_half",
+    "turning_rate", "turning_roughness", "turning_per_length_common", "closest_obstacle",
+    "closest_obstacle_over_lr", "offset_until_near_obstacle_deg", "max_offset_before_arrival_over_lr",
+    "barrier_crossings")
+
+
+def metrics(run, setup, settings: dict, names=None) -> dict:
+    """Every metric the sphere claims use, computed from one run (an `mvarp.simulate` DataFrame).
+
+    With `names`, only those (and what they are computed from) are computed and returned: the same
+    numbers, bit for bit, as the full dict's (the support study asks for the ones its claims read).
+    """
+    names, want = wanted(names, METRICS)
+    last = int(run["step"].iloc[-1])
+    run = _Arrays(run)   # the columns read once; every measure below computes as from the table
     q = np.asarray(setup.target.position)
     x0 = np.asarray(setup.x0)
     h = setup.h
-    last = int(run["step"].iloc[-1])
     half = last // 2
     d = distance_to(run, q)
 
@@ -316,34 +357,41 @@ def metrics(run, setup, settings: dict) -> dict:
     cap = capture_step(run, q, settings["capture_radius"])
     out["arrival_step"] = float(arr) if arr is not None else NAN
     out["captured"] = _flag(cap is not None)
-    out["orbit_radius"] = orbit_radius(run, q, start=cap) if cap is not None else NAN
-    out["fraction_near"] = fraction_near(run, q, settings["capture_radius"])
+    if want("orbit_radius"):
+        out["orbit_radius"] = orbit_radius(run, q, start=cap) if cap is not None else NAN
+    if want("fraction_near"):
+        out["fraction_near"] = fraction_near(run, q, settings["capture_radius"])
     out["median_distance_second_half"] = float(np.median(d[half:]))
-    out["coverage"] = coverage(run)
-    out["visits"] = float(visits(run, q, settings["visit_radius"]))
-    out["visit_rate"] = out["visits"] / (max(last, 1) / 1000.0)   # entries per 1000 steps
+    if want("coverage"):
+        out["coverage"] = coverage(run)
+    if want("visits", "visit_rate"):
+        out["visits"] = float(visits(run, q, settings["visit_radius"]))
+        out["visit_rate"] = out["visits"] / (max(last, 1) / 1000.0)   # entries per 1000 steps
 
     offset = np.degrees(np.abs(geodesic_offset(run, x0, q)))
     upto = arr + 1 if arr is not None else len(run)
     out["max_offset_before_arrival_deg"] = float(offset[:upto].max())
     out["max_path_offset"] = float(offset.max())
     if arr is not None:
-        w = abs(winding(run, q, start=arr))
-        out["turns_after_arrival"] = w
-        out["turn_rate_after_arrival"] = w / max((last - arr) * h, h)
+        if want("turns_after_arrival", "turn_rate_after_arrival"):
+            w = abs(winding(run, q, start=arr))
+            out["turns_after_arrival"] = w
+            out["turn_rate_after_arrival"] = w / max((last - arr) * h, h)
     else:
         out["turns_after_arrival"] = NAN
         out["turn_rate_after_arrival"] = NAN
-    out["winding_second_half"] = abs(winding(run, q, start=half))
-    turning = signed_turning(run)
-    t_total = len(run) * h
-    out["turning_rate"] = float(np.abs(turning).sum()) / t_total
-    out["turning_roughness"] = float(np.abs(np.diff(turning)).sum()) / t_total
-    # Turning per unit length over the steps every run of the table has (the first common_steps).
-    n_common = min(int(settings["common_steps"]), len(run) - 1)   # a run shortened by an override
-    length = float(np.sum(Sphere(2).dist(positions(run)[:n_common], positions(run)[1:n_common + 1])))
-    out["turning_per_length_common"] = (float(np.abs(turning[:n_common]).sum()) / length
-                                        if length > 0 else NAN)
+    if want("winding_second_half"):
+        out["winding_second_half"] = abs(winding(run, q, start=half))
+    if want("turning_rate", "turning_roughness", "turning_per_length_common"):
+        turning = signed_turning(run)
+        t_total = len(run) * h
+        out["turning_rate"] = float(np.abs(turning).sum()) / t_total
+        out["turning_roughness"] = float(np.abs(np.diff(turning)).sum()) / t_total
+        # Turning per unit length over the steps every run of the table has (the first common_steps).
+        n_common = min(int(settings["common_steps"]), len(run) - 1)   # a run shortened by an override
+        length = float(np.sum(Sphere(2).dist(positions(run)[:n_common], positions(run)[1:n_common + 1])))
+        out["turning_per_length_common"] = (float(np.abs(turning[:n_common]).sum()) / length
+                                            if length > 0 else NAN)
 
     if setup.obstacles:
         lr = min(o.lr for o in setup.obstacles)
@@ -355,7 +403,7 @@ def metrics(run, setup, settings: dict) -> dict:
         k = int(np.argmax(near)) if near.any() else len(run) - 1
         out["offset_until_near_obstacle_deg"] = float(offset[:k + 1].max())
         out["max_offset_before_arrival_over_lr"] = math.radians(out["max_offset_before_arrival_deg"]) / lr
-        if len(setup.obstacles) >= 3:
+        if len(setup.obstacles) >= 3 and want("barrier_crossings"):
             # A barrier: the shorter great-circle arc through its southern- and northernmost obstacles.
             lats, lons = setup.row["obstacle_lat"], setup.row["obstacle_lon"]
             south = latlon_to_point(min(lats), lons[int(np.argmin(lats))])
@@ -367,7 +415,7 @@ def metrics(run, setup, settings: dict) -> dict:
         for k in ("closest_obstacle", "closest_obstacle_over_lr", "offset_until_near_obstacle_deg",
                   "max_offset_before_arrival_over_lr", "barrier_crossings"):
             out[k] = NAN
-    return out
+    return out if names is None else {k: out[k] for k in METRICS if k in names}
 
 
 __all__ = ["positions", "velocities", "distance_to", "first_arrival", "capture_step", "closest_approach",

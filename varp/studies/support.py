@@ -110,29 +110,30 @@ def _scaled(row: dict, factors: dict) -> dict:
 
 @lru_cache(maxsize=None)
 def _table(model: str):
-    """What every draw of a model's table shares: its rows and claims, the experiments a draw runs,
-    how to build a set-up with overrides, how to redraw a row's unstated values, how to run a set-up
-    and how to measure a run."""
+    """What every draw of a model's table shares: its rows and claims, the experiments a draw runs
+    with the metrics its claims read of each, how to build a set-up with overrides, how to redraw a
+    row's unstated values, how to run a set-up and how to measure a run (only those metrics: a metric
+    no claim reads is not computed)."""
     if model == "kelly":
         rows, build, scene = kelly_setups.kelly_rows(), kelly_setups.kelly_setup, kelly_setups.scene_overrides
         settings = read_settings(SETTINGS, "kelly")
-        run, measure = kelly_compiled.trajectory, lambda r, s: kelly_metrics(r, s, settings)
+        run, measure = kelly_compiled.trajectory, lambda r, s, names: kelly_metrics(r, s, settings, names)
     elif model == "sphere":
         rows, build, scene = sphere_setups.sphere_rows(), sphere_setups.sphere_setup, sphere_setups.scene_overrides
         settings = read_settings(SETTINGS, "sphere")
-        run, measure = sphere_compiled.trajectory, lambda r, s: sphere_metrics(r, s, settings)
+        run, measure = sphere_compiled.trajectory, lambda r, s, names: sphere_metrics(r, s, settings, names)
     elif model == "fleet":
         rows, build = fleet_setups.fleet_rows(), fleet_setups.fleet_setup
         scene = lambda row, values, e: fleet_setups.formation_overrides(row, values)   # noqa: E731
         settings = read_settings(SETTINGS, "kelly")
-        run, measure = (lambda s: s.simulate()), (lambda r, s: fleet_metrics.metrics(r, s, settings))
+        run, measure = (lambda s: s.simulate()), (lambda r, s, names: fleet_metrics.metrics(r, s, settings, names))
     else:
         rows, build = fleet_setups.sphere_fleet_rows(), fleet_setups.sphere_fleet_setup
         scene = lambda row, values, e: fleet_setups.spacing_overrides(row, values)   # noqa: E731
-        run, measure = (lambda s: s.simulate()), fleet_metrics.sphere_metrics
+        run, measure = (lambda s: s.simulate()), (lambda r, s, names: fleet_metrics.sphere_metrics(r, s, names))
     claims = C.read_claims(DATA / f"{model}_claims.csv", model)
     needed = list(dict.fromkeys([c["experiment"] for c in claims] + sorted(C.references(claims))))
-    return rows, claims, needed, build, scene, run, measure
+    return rows, claims, C.metrics_read(claims, needed), build, scene, run, measure
 
 
 def judge_draw(model: str, mode: str, seed: int, spread: float = 0.05) -> list[str]:
@@ -147,9 +148,9 @@ def judge_draw(model: str, mode: str, seed: int, spread: float = 0.05) -> list[s
         factors = dict(zip(STATED[model], rng.uniform(1 - spread, 1 + spread, len(STATED[model])).tolist()))
         overrides = {e: _scaled(rows[e], factors) for e in needed}
     found = {}
-    for e in needed:
+    for e, names in needed.items():
         setup = build(e, overrides[e], rows=rows)
-        found[e] = measure(run(setup), setup)
+        found[e] = measure(run(setup), setup, names)
     return C.evaluate(claims, found)["verdict"].tolist()
 
 
