@@ -86,18 +86,22 @@ def metrics(run, setup, settings: dict, names=None) -> dict:
 
 def closest_pair(Z) -> float:
     """The smallest distance between two robots over a whole run, Z of shape (steps, N, 2) (inf for
-    a lone robot): `varp.kelly.fleet.pair_distance`'s minimum, pair by pair (the same numbers: each
-    distance is the same norm of the same difference) instead of all N^2 pairs of every step at once.
+    a lone robot): `varp.kelly.fleet.pair_distance`'s minimum (the same number, bit for bit: each
+    squared distance is the same dx dx + dy dy as its norm's, and the square root of the smallest
+    is the smallest root, sqrt being correctly rounded hence monotone), robot i against every later
+    one instead of all N^2 pairs of every step at once.
 
-    >>> closest_pair(np.array([[[0.0, 0.0], [3.0, 4.0], [0.0, 6.0]]]))
+    >>> closest_pair(np.array([[[0.0, 0.0], [3.0, 4.0], [0.0, 10.0]]]))
     5.0
     """
-    n = Z.shape[1]
+    X = np.ascontiguousarray(Z[:, :, 0])
+    Y = np.ascontiguousarray(Z[:, :, 1])
     best = math.inf
-    for i in range(n):
-        for j in range(i + 1, n):
-            best = min(best, float(np.linalg.norm(Z[:, i, :] - Z[:, j, :], axis=-1).min()))
-    return best
+    for i in range(Z.shape[1] - 1):
+        dx = X[:, i + 1:] - X[:, i:i + 1]
+        dy = Y[:, i + 1:] - Y[:, i:i + 1]
+        best = min(best, float((dx * dx + dy * dy).min()))
+    return math.sqrt(best)
 
 
 def sphere_metrics(run, setup, names=None) -> dict:

@@ -23,6 +23,7 @@ import pandas as pd
 
 from ..manifolds import Sphere
 from ..mvarp import fleet as mvarp_fleet
+from ..potentials import profile_slope
 
 
 def _norm(a):
@@ -54,6 +55,15 @@ def _exp(x, v):
 def _transport(x, y, v):
     """Sphere.transport (eq 53), and |x + y|."""
     return v - (x + y) * (_dot(y, v) / (1.0 + _dot(x, y))), _norm(y + x)
+
+
+def _pair_force(X, pair):
+    """`varp.mvarp.fleet.pair_force` on S^2 (the pair sum of eq 42), and every |x_i + x_j|."""
+    logs, s = _log(X[:, None, :], X[None, :, :])                 # (N, N, k): log_{x_i}(x_j)
+    d = np.sqrt((logs * logs).sum(axis=-1))                       # Sphere.norm
+    slope = profile_slope(d, *pair)
+    factor = np.where(d > 0.0, slope / np.where(d > 0.0, d, 1.0), 0.0)
+    return (factor[:, :, None] * logs).sum(axis=1), s
 
 
 def _off(M, X, *tangents) -> bool:
@@ -97,9 +107,8 @@ def simulate(manifold, sources, x0, v0, alpha, mu, steps, h=0.01, *, Ca_pair=0.0
             if _off(M, X, h * V):
                 return None
             if coupled:
-                try:
-                    P = mvarp_fleet.pair_force(M, X, *pair)
-                except ValueError:
+                P, s = _pair_force(X, pair)
+                if (s < tol).any():
                     return None
             logs, s = _log(X[:, None, :], Q)                          # (N, S, k): log_{x_i}(q_j)
             if (s < tol).any():
