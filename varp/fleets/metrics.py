@@ -2,6 +2,8 @@
 the closest pair, the mill order and how much the law asks of the fans.
 
     metrics(run, setup, settings)   {name: number} for one fleet run (a `varp.kelly.fleet` table)
+    sphere_metrics(run, setup)      the same for an S^2 fleet (`varp.mvarp.fleet`); both take names=[...]
+    closest_pair(Z)                 the smallest distance between two robots over a run
 
 Per-robot measures are `varp.kelly.metrics`'s (distance to its own target, arrival, turns round it);
 the mill order M is `varp.swarm`'s normalised angular momentum about the fleet's centre.

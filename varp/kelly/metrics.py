@@ -8,7 +8,8 @@ then keeps revolving round it" becomes `arrival_index` and `turns_about`:
 
 and `metrics(run, setup, settings)`, every metric of `data/kelly_claims.csv` from one run, as a flat
 dict {name: number}. The settings (what counts as arrived, a collision radius, ...) are the rows
-`kelly` of `data/metric_settings.csv`, each with its reason.
+`kelly` of `data/metric_settings.csv`, each with its reason. `metrics(..., names=[...])` computes only
+the named ones (the support study's runs), the same numbers bit for bit.
 
 >>> t = np.linspace(0.0, 1.0, 101)
 >>> round(turns_about(np.cos(2 * np.pi * 3 * t), np.sin(2 * np.pi * 3 * t), (0.0, 0.0)), 3)

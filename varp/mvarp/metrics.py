@@ -21,7 +21,8 @@ dimension (S^2 for k = 3). Distances are geodesic (radians on the unit sphere).
 
 and `metrics(run, setup, settings)`, every metric of `data/sphere_claims.csv` from one run, as a flat
 dict {name: number} (NaN where a metric does not apply, e.g. an orbit radius for a run that is never
-captured), with the settings of the rows `sphere` of `data/metric_settings.csv`.
+captured), with the settings of the rows `sphere` of `data/metric_settings.csv`; with `names=[...]`
+only the named ones, the same numbers bit for bit.
 
 >>> import pandas as pd
 >>> run = pd.DataFrame({"step": [0, 1], "t": [0.0, 0.01], "x1": [1.0, 0.0], "x2": [0.0, 1.0],

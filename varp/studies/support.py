@@ -7,7 +7,8 @@ study draws every unstated value (start, heading, target and obstacle placement,
 and on S^2 the friction mu) from the ranges of `data/unstated_priors.csv`, once per draw for the whole
 table, so that comparative claims compare runs of one scene; it runs every experiment of the table
 with them (the compiled loops of `varp.kelly.compiled` / `varp.mvarp.compiled`), computes the same
-metrics and judges every claim by its kind (`varp.claims`). The ±5 % study scales the stated
+metrics (those the claims read, `claims.metrics_read`: a metric no claim reads is not computed) and
+judges every claim by its kind (`varp.claims`). The ±5 % study scales the stated
 magnitudes instead. Each claim gets the share of draws in which it holds and a Wilson 95 % interval.
 
     read_priors(model)                the ranges that apply to each experiment
