@@ -330,3 +330,49 @@ def test_mvarp_aimed_at_the_target_stays_on_its_one_parameter_subgroup():
     assert np.abs(np.cross(body, u)).max() <= 1e-12                         # V = X (s u)^
     assert t.max() > np.linalg.norm(TARGET)                                 # it passed the target
     assert np.all(np.diff(t[:300]) > 0.0)                                   # moving along u towards it
+
+
+# ---- one point at a time: the step loops' fast paths give the array code's numbers, bit for bit ----
+def test_one_point_verbs_equal_the_stacked_verbs_bit_for_bit():
+    """hat, vee, expm_so3, angle_axis and every verb take a float path for a single point (the step
+    loops' case); they must give exactly what the array path gives for the same point in a stack,
+    past a quarter turn too (where angle_axis reads the axis from the symmetric part)."""
+    from varp.manifolds.so3 import angle_axis
+    w = np.vstack([rotvecs(200, seed=40), rotvecs(50, angle=3.0, seed=41), rotvecs(20, angle=1e-9, seed=42),
+                   np.zeros((1, 3))])
+    M = matrices(w)
+    stacked_t, stacked_w = angle_axis(M)
+    K, E = hat(w), expm_so3(w)
+    for i in range(len(w)):
+        t, wi = angle_axis(M[i])
+        assert t == stacked_t[i] and np.array_equal(wi, stacked_w[i])
+        assert np.array_equal(hat(w[i]), K[i]) and np.array_equal(vee(M[i]), vee(M[i:i + 1])[0])
+        assert np.array_equal(expm_so3(w[i]), E[i])
+    R, Q = random_rotations(60, 43), random_rotations(60, 44)
+    U = tangents(R)
+    for i in range(len(R)):
+        assert np.array_equal(G.exp(R[i], U[i]), G.exp(R[i:i + 1], U[i:i + 1])[0])
+        assert np.array_equal(G.log(R[i], Q[i]), G.log(R[i:i + 1], Q[i:i + 1])[0])
+        assert G.dist(R[i], Q[i]) == G.dist(R[i:i + 1], Q[i:i + 1])[0]
+        assert np.array_equal(G.transport(R[i], Q[i], U[i]), G.transport(R[i:i + 1], Q[i:i + 1], U[i:i + 1])[0])
+
+
+def test_one_point_checks_accept_and_refuse_as_the_array_checks():
+    """The float checks of one point (`_is_rotation`, `_is_tangent`) agree with the array checks on
+    rotations, on matrices just inside and just outside the tolerance, and on reflections."""
+    from varp.manifolds.so3 import _is_rotation, _is_tangent
+    tol = G.point_tol
+    R = random_rotations(30, 45)
+    for r in R:
+        for scale in (0.0, 0.4 * tol, 3.0 * tol):
+            x = (r.reshape(3, 3) @ np.diag([1.0, 1.0, 1.0 + scale])).ravel()
+            M = x.reshape(1, 3, 3)
+            orth = np.abs(np.swapaxes(M, 1, 2) @ M - np.eye(3)).max()
+            ok = orth <= tol and abs(np.linalg.det(M)[0] - 1.0) <= tol
+            assert _is_rotation(x.tolist(), tol) == ok
+        assert not _is_rotation((-r).tolist(), tol)
+        v = tangents(r[None])[0]
+        assert _is_tangent(r.tolist(), v.tolist(), tol)
+        assert not _is_tangent(r.tolist(), (v + 1e-6 * r).tolist(), tol)
+    with pytest.raises(ValueError, match="determinant is -1"):
+        G.exp(np.diag([1.0, 1.0, -1.0]).ravel(), np.zeros(9))

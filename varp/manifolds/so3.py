@@ -26,17 +26,23 @@ True
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .._checks import finite_array, positive
 from .base import Manifold, _finite_points
 
 _I3 = np.eye(3)
+_EPS = float(np.finfo(float).eps)
 
 
 def hat(w) -> np.ndarray:
     """The skew matrix w^ of w in R^3 (shape (..., 3) -> (..., 3, 3)), with w^ a = w x a."""
     w = np.asarray(w, dtype=float)
+    if w.shape == (3,):   # one vector (the step loops): the same entries, without nine array writes
+        w1, w2, w3 = w.tolist()
+        return np.array([[0.0, -w3, w2], [w3, 0.0, -w1], [-w2, w1, 0.0]])
     K = np.zeros(w.shape[:-1] + (3, 3))
     K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -w[..., 2], w[..., 1], -w[..., 0]
     K[..., 1, 0], K[..., 2, 0], K[..., 2, 1] = w[..., 2], -w[..., 1], w[..., 0]
@@ -46,6 +52,9 @@ def hat(w) -> np.ndarray:
 def vee(A) -> np.ndarray:
     """The vector w of the skew part (A - A^T)/2 of A (shape (..., 3, 3) -> (..., 3)); vee(hat(w)) = w."""
     A = np.asarray(A, dtype=float)
+    if A.shape == (3, 3):   # one matrix: the same differences, in floats
+        (a11, a12, a13), (a21, a22, a23), (a31, a32, a33) = A.tolist()
+        return np.array([0.5 * (a32 - a23), 0.5 * (a13 - a31), 0.5 * (a21 - a12)])
     w = np.empty(A.shape[:-2] + (3,))
     w[..., 0] = 0.5 * (A[..., 2, 1] - A[..., 1, 2])
     w[..., 1] = 0.5 * (A[..., 0, 2] - A[..., 2, 0])
@@ -68,9 +77,23 @@ def _T(M):
 def expm_so3(w) -> np.ndarray:
     """Rodrigues' formula expm(w^) = I + sinc(t) w^ + (1/2) sinc^2(t/2) w^ w^, t = |w|, exact at t = 0."""
     w = np.asarray(w, dtype=float)
+    if w.shape == (3,):   # one vector: t and the two sincs as floats, the same operations
+        w1, w2, w3 = w.tolist()
+        t = math.sqrt(w1 * w1 + w2 * w2 + w3 * w3)
+        K = hat(w)
+        return _I3 + _sinc(t / np.pi) * K + (0.5 * _sinc(t / (2.0 * np.pi)) ** 2) * (K @ K)
     t = np.sqrt((w * w).sum(axis=-1))[..., None, None]
     K = hat(w)
     return _I3 + np.sinc(t / np.pi) * K + (0.5 * np.sinc(t / (2.0 * np.pi)) ** 2) * (K @ K)
+
+
+def _sinc(x: float):
+    """numpy.sinc of one float, without its array set-up: sin(pi x)/(pi x), with pi x = 0 replaced
+    by the machine epsilon as numpy does (so sin(y)/y = 1)."""
+    y = np.pi * x
+    if y == 0.0:
+        y = _EPS
+    return np.sin(y) / y
 
 
 def angle_axis(M):
@@ -80,11 +103,23 @@ def angle_axis(M):
     for cos t < 0 the axis u comes from the symmetric part, u u^T = (sym M - cos t I)/(1 - cos t), its
     sign from vee(M) = sin t u, so no division by the vanishing sin t near pi.
     """
+    if np.shape(M) == (3, 3):   # one rotation: sin and cos as floats, the same operations
+        (m11, m12, m13), (m21, m22, m23), (m31, m32, m33) = np.asarray(M, dtype=float).tolist()
+        a1, a2, a3 = 0.5 * (m32 - m23), 0.5 * (m13 - m31), 0.5 * (m21 - m12)
+        s = math.sqrt(a1 * a1 + a2 * a2 + a3 * a3)
+        c = 0.5 * (m11 + m22 + m33 - 1.0)
+        if c >= 0.0:
+            t = np.arctan2(s, c)
+            f = t / s if s > 0.0 else 1.0
+            return t, np.array([f * a1, f * a2, f * a3])
     a = vee(M)
     s = np.sqrt((a * a).sum(axis=-1))
     c = 0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0)
     t = np.arctan2(s, c)
     w_near0 = np.where(s > 0.0, t / np.where(s > 0.0, s, 1.0), 1.0)[..., None] * a
+    far = c < 0.0
+    if not far.any():   # no rotation past a quarter turn: the symmetric part is not needed
+        return t, w_near0
     B = (0.5 * (M + _T(M)) - c[..., None, None] * _I3) / np.maximum(1.0 - c, 1.0)[..., None, None]
     diag = np.diagonal(B, axis1=-2, axis2=-1)
     i = np.argmax(diag, axis=-1)[..., None]
@@ -92,7 +127,30 @@ def angle_axis(M):
     u = col / np.sqrt(np.maximum(np.take_along_axis(diag, i, axis=-1), 1e-300))
     sign = np.where((u * a).sum(axis=-1) < 0.0, -1.0, 1.0)
     w_nearpi = (sign * t)[..., None] * u
-    return t, np.where((c < 0.0)[..., None], w_nearpi, w_near0)
+    return t, np.where(far[..., None], w_nearpi, w_near0)
+
+
+def _is_rotation(r: list, tol: float) -> bool:
+    """Whether the 9 floats r (R row-major) pass `SO3`'s point check: max |R^T R - I| <= tol and
+    |det R - 1| <= tol. Plain float arithmetic: a step loop checks one point many times per step,
+    and numpy's overhead on a 3x3 is most of the check's cost (a point that fails is looked at
+    again by the array code, which names what is wrong)."""
+    for i in range(3):
+        for j in range(i, 3):
+            g = r[i] * r[j] + r[3 + i] * r[3 + j] + r[6 + i] * r[6 + j]   # (R^T R)_ij
+            if not abs(g - (1.0 if i == j else 0.0)) <= tol:
+                return False
+    det = (r[0] * (r[4] * r[8] - r[5] * r[7]) - r[1] * (r[3] * r[8] - r[5] * r[6])
+           + r[2] * (r[3] * r[7] - r[4] * r[6]))
+    return abs(det - 1.0) <= tol
+
+
+def _is_tangent(r: list, v: list, tol: float) -> bool:
+    """Whether V (9 floats) passes `SO3`'s tangent check at R (9 floats): the symmetric part of
+    R^T V at most tol max(1, |V|), in plain floats (as `_is_rotation`)."""
+    W = [r[i] * v[j] + r[3 + i] * v[3 + j] + r[6 + i] * v[6 + j] for i in range(3) for j in range(3)]
+    off = max(abs(W[3 * i + j] + W[3 * j + i]) for i in range(3) for j in range(i, 3)) * 0.5
+    return off / max(1.0, (0.5 * sum(a * a for a in v)) ** 0.5) <= tol
 
 
 class SO3(Manifold):
@@ -133,6 +191,8 @@ class SO3(Manifold):
     # ---- checks --------------------------------------------------------------------------------
     def _not_rotation(self, where: str, x) -> str | None:
         """Why the flattened points x (..., 9) are not all rotations, or None."""
+        if x.size == 9 and _is_rotation(x.ravel().tolist(), self.point_tol):
+            return None     # one point (the step loops' case), checked in floats
         M = _mat(x)
         orth = np.abs(_T(M) @ M - _I3).max(axis=(-2, -1))
         det = np.linalg.det(M)
@@ -170,6 +230,8 @@ class SO3(Manifold):
     def _tangent_at(self, verb: str, name: str, x, v) -> np.ndarray:
         """`v` as floats, if R^T V is skew at every point (its symmetric part <= point_tol max(1, |V|))."""
         v = _finite_points(self, verb, name, v)
+        if x.shape == v.shape == (9,) and _is_tangent(x.tolist(), v.tolist(), self.point_tol):
+            return v        # one vector at one point, checked in floats
         W = _T(_mat(x)) @ _mat(v)
         off = np.abs(W + _T(W)).max(axis=(-2, -1)) * 0.5
         ratio = off / np.maximum(1.0, np.sqrt(0.5 * (v * v).sum(axis=-1)))
