@@ -373,3 +373,46 @@ def test_the_diagrams_regimes_do_not_change_with_its_N_steps_and_seeds():
             labels = [metrics.summarise(r, LIMITS)["regime"] for r in runs]
             assert metrics.majority(labels)[0] == regime, (C, l, row["N"], labels)
 
+
+
+# --- what the report does to save time: the same numbers ------------------------------------------
+
+def test_summaries_share_one_distance_matrix_and_give_the_separate_functions_numbers():
+    """summarise and scan_summary compute the last frame's pair distances once; their nn, group and
+    the bound part's nn equal the public functions' on every regime, a partly dispersed swarm too."""
+    exps = setups.load_experiments(REPO / "data" / "swarm_experiments.csv")
+    for C, l in ((1000.0, 0.9), (3.0, 0.3), (0.1, 0.1), (2.0, 0.25)):
+        run = model.simulate(**setups.experiment_job(exps["phase_diagram"], N=30, C=C, l=l, seed=2))
+        x, cut = run.x[-1], 2.0 * run.params["la"]
+        members = metrics.largest_group(x, cut)
+        s, f = metrics.scan_summary(run, LIMITS), metrics.summarise(run, LIMITS)
+        assert f["nn"] == metrics.nearest_neighbour_distance(x)
+        assert f["group"] == s["group"] == metrics.largest_group_fraction(x, cut)
+        expected = metrics.nearest_neighbour_distance(x[members]) if members.sum() > 1 else math.nan
+        assert s["nn"] == expected or (math.isnan(s["nn"]) and math.isnan(expected))
+
+
+def test_a_scan_reads_a_longer_run_of_the_same_start_bit_for_bit():
+    """head_of cuts a run that started alike and ran longer (eq 1's first steps are the same); any
+    other difference (start, potential, step, a shorter run) gives None and the scan runs afresh."""
+    exp = dict(setups.load_experiments(REPO / "data" / "swarm_experiments.csv")["mill_scaling"], steps=40)
+    long_job = setups.experiment_job(dict(exp, steps=100), N=20, seed=1)
+    long_run = model.simulate(**long_job)
+    job = setups.experiment_job(exp, N=20, seed=1)
+    head = report.head_of((long_job, long_run), job)
+    fresh = model.simulate(**job)
+    assert np.array_equal(head.x, fresh.x) and np.array_equal(head.v, fresh.v) and np.array_equal(head.t, fresh.t)
+    assert report.head_of((job, fresh), long_job) is None                       # shorter: not enough steps
+    assert report.head_of((long_job, long_run), dict(job, h=0.04)) is None
+    assert report.head_of((long_job, long_run), setups.experiment_job(exp, N=20, seed=2)) is None
+    assert report.head_of((long_job, long_run), dict(job, steps=30)) is None     # between two frames
+    known = [(long_job, long_run)]
+    with_known = report.size_scan(exp, LIMITS, N_values=[20], seeds=[1, 2], known=known, workers=2)
+    assert with_known.equals(report.size_scan(exp, LIMITS, N_values=[20], seeds=[1, 2], workers=1))
+
+
+def test_scans_run_longest_first_and_return_in_the_order_of_the_jobs():
+    exp = dict(setups.load_experiments(REPO / "data" / "swarm_experiments.csv")["hstab_levine"], steps=10)
+    jobs = [setups.experiment_job(exp, N=N, seed=s) for N in (10, 30, 20) for s in (1, 2)]
+    assert report.run_scans(jobs, LIMITS, workers=2) == report.run_scans(jobs, LIMITS, workers=1)
+    assert report.run_scans(jobs, LIMITS, workers=2) == [report._scanned(j, LIMITS) for j in jobs]

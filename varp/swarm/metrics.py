@@ -41,25 +41,37 @@ def radius_of_gyration(x) -> np.ndarray:
     return np.sqrt((r ** 2).sum(axis=-1).mean(axis=-1))
 
 
-def nearest_neighbour_distance(x) -> float:
-    """Mean over particles of the distance to the nearest other particle, for one frame x (N, 2)."""
+def _pair_distances(x) -> np.ndarray:
+    """The squared distances |x_i - x_j|^2 of one frame x (N, 2), with inf on the diagonal (no
+    particle is its own neighbour or link): what `nearest_neighbour_distance` and `largest_group`
+    both read, so a summary computes it once per frame."""
     x = check_positions("x", x)
     check_memory("N", len(x), 4 * len(x) ** 2 * 8, "the N x N pair distances")
     d2 = ((x[:, None, :] - x[None, :, :]) ** 2).sum(axis=-1)
     np.fill_diagonal(d2, np.inf)
+    return d2
+
+
+def _nearest(d2) -> float:
     return float(np.sqrt(d2.min(axis=1)).mean())
+
+
+def _group(d2, cutoff) -> np.ndarray:
+    _, label = connected_components(d2 < cutoff * cutoff, directed=False)
+    return label == np.argmax(np.bincount(label))
+
+
+def nearest_neighbour_distance(x) -> float:
+    """Mean over particles of the distance to the nearest other particle, for one frame x (N, 2)."""
+    return _nearest(_pair_distances(x))
 
 
 def largest_group(x, cutoff) -> np.ndarray:
     """Which particles belong to the largest group (a boolean mask), two particles being linked when
     closer than `cutoff` (groups are the connected components of that graph), for one frame x (N, 2);
     of groups of equal size, the one holding the lowest-numbered particle."""
-    x = check_positions("x", x)
-    check_memory("N", len(x), 4 * len(x) ** 2 * 8, "the N x N pair distances")
-    cutoff = positive("cutoff", cutoff)
-    d2 = ((x[:, None, :] - x[None, :, :]) ** 2).sum(axis=-1)
-    _, label = connected_components(d2 < cutoff * cutoff, directed=False)
-    return label == np.argmax(np.bincount(label))
+    d2 = _pair_distances(x)
+    return _group(d2, positive("cutoff", cutoff))
 
 
 def largest_group_fraction(x, cutoff) -> float:
@@ -95,17 +107,24 @@ def summarise(run: SwarmRun, limits: dict, *, tail=0.1) -> dict:
     fluctuate in a mill), and at the last frame R_g, the mean nearest-neighbour distance nn, nn / l_r,
     the largest group fraction (linked within 2 l_a, where the pull has fallen to e^-2) and the regime.
     """
+    return _summarise(run, limits, tail)[0]
+
+
+def _summarise(run: SwarmRun, limits: dict, tail) -> tuple[dict, np.ndarray, np.ndarray]:
+    """`summarise`, with the last frame's pair distances and largest group (a mask) it used."""
     tail = positive("tail", tail)
     k = max(1, int(round(tail * len(run.t))))
     p = run.params
     x = run.x[-1]
-    nn = nearest_neighbour_distance(x)
+    d2 = _pair_distances(x)
+    nn = _nearest(d2)
     lr = p["lr"] if p["Cr"] != 0.0 else math.inf
-    group = largest_group_fraction(x, 2.0 * p["la"]) if p["Ca"] != 0.0 else 1.0
+    members = _group(d2, positive("cutoff", 2.0 * p["la"])) if p["Ca"] != 0.0 else np.ones(run.N, dtype=bool)
+    group = float(members.mean()) if p["Ca"] != 0.0 else 1.0
     out = dict(P=float(run.polarisation()[-k:].mean()), M=float(run.angular_momentum()[-k:].mean()),
                Rg=float(radius_of_gyration(x)), nn=nn, nn_over_lr=nn / lr, group=group)
     out["regime"] = classify(out["P"], out["M"], out["nn_over_lr"], out["group"], limits)
-    return out
+    return out, d2, members
 
 
 def scan_summary(run: SwarmRun, limits: dict, *, tail=0.25) -> dict:
@@ -113,12 +132,14 @@ def scan_summary(run: SwarmRun, limits: dict, *, tail=0.25) -> dict:
     last frame (linked within 2 l_a), its R_g averaged over the last `tail` of the frames (a large
     flock breathes slowly) and its mean nearest-neighbour distance at the last frame. A straggler
     that has left the swarm does not count in its size."""
-    out = summarise(run, limits)
-    p = run.params
-    members = largest_group(run.x[-1], 2.0 * p["la"]) if p["Ca"] != 0.0 else np.ones(run.N, dtype=bool)
+    out, d2, members = _summarise(run, limits, 0.1)
     k = max(1, round(positive("tail", tail) * len(run.t)))
-    out["Rg"] = float(radius_of_gyration(run.x[-k:, members]).mean()) if members.sum() > 1 else 0.0
-    out["nn"] = nearest_neighbour_distance(run.x[-1, members]) if members.sum() > 1 else math.nan
+    bound = members.sum() > 1
+    out["Rg"] = float(radius_of_gyration(run.x[-k:, members]).mean()) if bound else 0.0
+    if not bound:
+        out["nn"] = math.nan
+    elif not members.all():   # the whole swarm is bound: its nn is the one summarise measured
+        out["nn"] = _nearest(d2[np.ix_(members, members)])
     return out
 
 

@@ -126,21 +126,61 @@ def phase_diagram(exp: dict, limits: dict, *, cells=None, N=None, steps=None, se
     return table, grid
 
 
-def size_scan(exp: dict, limits: dict, *, N_values=None, seeds=None, steps=None, workers=2) -> pd.DataFrame:
-    """A row's runs at each of its N (or `N_values`) and seeds, each summarised by `scan_summary`
-    (the size of its bound part): one row per run with N, seed, P, M, Rg, nn, nn_over_lr, group,
-    regime, and the mill's R_inner, R_mean, R_outer (`ring_radii` of the last frame)."""
+def _scan_cases(exp: dict, N_values=None, seeds=None, steps=None) -> tuple[list, list]:
+    """The (N, seed) cases of a size scan and their `simulate` jobs, every one checked before any runs."""
     N_values = [int(v) for v in np.atleast_1d(exp["N"] if N_values is None else N_values)]
     seed_list = seeds_of(exp) if seeds is None else list(seeds)
     exp = dict(exp, steps=exp["steps"] if steps is None else steps)
     cases = [(N, s) for N in N_values for s in seed_list]
-    jobs = [experiment_job(exp, N=N, seed=s) for N, s in cases]     # every case checked before any runs
+    return cases, [experiment_job(exp, N=N, seed=s) for N, s in cases]
 
-    def one(job):
-        run = simulate(**job)
-        return dict(scan_summary(run, limits), **ring_radii(run.x[-1]))
 
-    out = run_threads(one, [dict(job=j) for j in jobs], workers=workers)
+def _cost(job: dict) -> float:
+    """A run's relative cost, N^2 x steps (the pair sum of eq 2 at each step), to start the longest first."""
+    return float(len(job["x0"])) ** 2 * job["steps"]
+
+
+def _scanned(job: dict, limits: dict, known=()) -> dict:
+    """One size-scan run summarised (`scan_summary` and the last frame's `ring_radii`); a run in
+    `known` that started alike and ran at least as long gives its first frames instead of a new run."""
+    run = next((r for r in (head_of(k, job) for k in known) if r is not None), None) or simulate(**job)
+    return dict(scan_summary(run, limits), **ring_radii(run.x[-1]))
+
+
+def run_scans(jobs: list, limits: dict, workers=2, known=()) -> list:
+    """`_scanned` of every job, in the order of `jobs`, run on `workers` threads longest first (so
+    that no thread is left alone with the last long runs); `known` is a list of (job, SwarmRun)."""
+    order = sorted(range(len(jobs)), key=lambda k: -_cost(jobs[k]))
+    out = run_threads(_scanned, [dict(job=jobs[k], limits=limits, known=known) for k in order], workers=workers)
+    results = [None] * len(jobs)
+    for k, r in zip(order, out):
+        results[k] = r
+    return results
+
+
+def head_of(known: tuple, job: dict):
+    """The run of `job` cut from a `known` (job, SwarmRun) that started from the same state with the
+    same parameters and ran at least as many steps (eq 1's steps are the same up to there, bit for
+    bit); None if it does not."""
+    done, run = known
+    steps, every = job["steps"], job["record_every"]
+    if set(done) != set(job) or done["steps"] < steps or steps % every:
+        return None
+    for k, value in job.items():
+        if k != "steps" and not (np.array_equal(value, done[k]) if isinstance(value, np.ndarray)
+                                 else value == done[k]):
+            return None
+    frames = steps // every + 1
+    return SwarmRun(t=run.t[:frames], x=run.x[:frames], v=run.v[:frames], params=run.params)
+
+
+def size_scan(exp: dict, limits: dict, *, N_values=None, seeds=None, steps=None, workers=2, known=()) -> pd.DataFrame:
+    """A row's runs at each of its N (or `N_values`) and seeds, each summarised by `scan_summary`
+    (the size of its bound part): one row per run with N, seed, P, M, Rg, nn, nn_over_lr, group,
+    regime, and the mill's R_inner, R_mean, R_outer (`ring_radii` of the last frame). A case that a
+    `known` (job, SwarmRun) already ran (`head_of`) is read from it."""
+    cases, jobs = _scan_cases(exp, N_values, seeds, steps)
+    out = run_scans(jobs, limits, workers, known)
     return pd.DataFrame([dict(N=N, seed=s, **r) for (N, s), r in zip(cases, out)])
 
 
@@ -213,6 +253,7 @@ class SwarmReport:
         self.sized = {name: _sized(self.exps[name], self.full_size)
                       for name in ("phase_diagram", "mill_scaling", *H_STABILITY)}
         self.metrics = {}
+        self.runs = {}   # the single runs done, whose first frames a scan may reuse (`head_of`)
 
     def parameters(self) -> pd.DataFrame:
         """The table's rows in short, overrides and sizes applied."""
@@ -226,6 +267,7 @@ class SwarmReport:
         runs = run_threads(simulate, [self.jobs[n] for n in names], workers=self.workers)
         for name, run in zip(names, runs):
             self.metrics[name] = summarise(run, self.limits)
+            self.runs[name] = run
         return runs[0] if len(names) == 1 else dict(zip(names, runs))
 
     def phase_diagram(self, name: str = "phase_diagram"):
@@ -237,10 +279,13 @@ class SwarmReport:
     def h_stability(self) -> pd.DataFrame:
         """The size scans of the H-stability cells, one row per run, with the cell's C, l and C l^2;
         each scan's `scaling_metrics` recorded under its row's name."""
+        scans = {name: _scan_cases(self.sized[name]) for name in H_STABILITY}
+        # the four cells' runs share the threads, longest first, so none waits on another cell's last run
+        out = iter(run_scans([j for _, jobs in scans.values() for j in jobs], self.limits, self.workers))
         tables = []
-        for name in H_STABILITY:
+        for name, (cases, _) in scans.items():
             exp = self.sized[name]
-            t = size_scan(exp, self.limits, workers=self.workers)
+            t = pd.DataFrame([dict(N=N, seed=s, **next(out)) for N, s in cases])
             self.metrics[name] = scaling_metrics(t)
             t.insert(0, "cell", name)
             t.insert(1, "C", exp["C"])
@@ -258,7 +303,8 @@ class SwarmReport:
     def mill_scan(self, name: str = "mill_scaling"):
         """Levine's mill against N (`size_scan` of the row) and the ring radii of the theory."""
         exp = self.sized[name]
-        scan = size_scan(exp, self.limits, workers=self.workers)
+        known = [(self.jobs[n], self.runs[n]) for n in SINGLE_RUNS if n in self.runs]
+        scan = size_scan(exp, self.limits, workers=self.workers, known=known)
         return scan, ring_theory(exp, sorted(set(scan["N"])))
 
     def save(self, fig, name: str):
