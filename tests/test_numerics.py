@@ -42,6 +42,22 @@ def test_rk4_agrees_with_solve_ivp_and_euler_is_first_order():
     assert errors[0] / errors[1] == pytest.approx(2.0, rel=0.05)
 
 
+def test_the_references_right_hand_side_is_the_models_bit_for_bit():
+    """kelly_rates (the compiled RK4 stage) gives varp.kelly.model.derivatives' rates exactly, for
+    every row of data/kelly_experiments.csv, at states round its start and far from it."""
+    from varp.kelly import model as kelly_model
+    from varp.kelly.setups import kelly_rows
+    from varp.potentials import planar_terms
+    rng = np.random.default_rng(5)
+    for e in kelly_rows():
+        setup = kelly_setup(e)
+        rhs, terms = N.kelly_rates(setup), planar_terms(setup.sources)
+        y0 = np.array([*setup.start, setup.u0, setup.v0, setup.theta0, setup.omega0])
+        for y in y0 + rng.normal(size=(50, 6)) * np.array([1.0, 1.0, 0.1, 0.1, 3.0, 0.5]) ** rng.integers(0, 3, size=(50, 1)):
+            model = kelly_model.derivatives(terms, setup.alpha, setup.robot, tuple(y))[0]
+            assert rhs(0.0, y) == tuple(model), e
+
+
 def test_kelly_convergence_orders():
     table, info = N.kelly_convergence("fig08", {"euler": [0.04, 0.02], "rk4": [0.08, 0.04]},
                                       rtol=1e-11, overrides={"t_final": 100})

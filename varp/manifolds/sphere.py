@@ -16,10 +16,29 @@ True
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .._checks import finite_vector, positive
 from .base import Manifold, _dot, _finite_points, _norm
+
+
+#: Up to this many coordinates (a point and a few sources), the point checks run in plain floats.
+_FEW = 32
+
+
+def _on_sphere(points: list, tol: float) -> bool:
+    """Whether every point (a list of coordinate lists) passes `Sphere`'s check | |x| - 1 | <= tol.
+    Plain floats: a step loop checks a point and its sources several times per step, and numpy's
+    overhead on 3 numbers is most of the check's cost (a point that fails is looked at again by
+    the array code, which names it)."""
+    return all(abs(math.sqrt(sum(c * c for c in p)) - 1.0) <= tol for p in points)
+
+
+def _is_tangent(x: list, v: list, tol: float) -> bool:
+    """Whether v passes `Sphere`'s tangent check at x, |x.v| <= tol max(1, |v|), in plain floats."""
+    return abs(sum(a * b for a, b in zip(x, v))) <= tol * max(1.0, math.sqrt(sum(b * b for b in v)))
 
 
 class Sphere(Manifold):
@@ -70,6 +89,8 @@ class Sphere(Manifold):
     def _on(self, verb: str, name: str, x) -> np.ndarray:
         """`x` (one point or an array of points) as floats, if every point is on the sphere."""
         x = _finite_points(self, verb, name, x)
+        if x.size <= _FEW and _on_sphere(x.reshape(-1, x.shape[-1]).tolist(), self.point_tol):
+            return x    # a few points (the step loops' case), checked in floats
         r = _norm(x)
         off = np.abs(r - 1.0)
         if (off > self.point_tol).any():
@@ -81,6 +102,8 @@ class Sphere(Manifold):
     def _tangent_at(self, verb: str, name: str, x, v) -> np.ndarray:
         """`v` as floats, if it is tangent at x (|x.v| within point_tol of 0, relative to |v| > 1)."""
         v = _finite_points(self, verb, name, v)
+        if x.shape == v.shape == (self.ambient_dim,) and _is_tangent(x.tolist(), v.tolist(), self.point_tol):
+            return v    # one vector at one point, checked in floats
         normal = np.abs(_dot(x, v))
         scale = np.maximum(1.0, _norm(v))
         if (normal > self.point_tol * scale).any():

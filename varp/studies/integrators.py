@@ -45,7 +45,6 @@ from ..mvarp import compiled as sphere_compiled
 from ..mvarp.metrics import metrics as sphere_metrics
 from ..mvarp.setups import sphere_rows, sphere_setup
 from ..paths import DATA, SETTINGS
-from ..potentials import planar_terms
 from ..tables import read_settings
 
 DEFAULT_RTOL = 1e-12
@@ -87,21 +86,37 @@ def sphere_at(panel: str, h: float, method: str = "euler", duration: float | Non
 def kelly_ivp(setup, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_RTOL) -> np.ndarray:
     """The state (x, y, u, v, theta, Omega) at t_final by `solve_ivp` (DOP853, adaptive steps).
 
-    The right-hand side is `varp.kelly.model.derivatives`, the one that forward Euler and RK4 step with.
+    The right-hand side is `kelly_rates`: the rates of `varp.kelly.model.derivatives`, the ones that
+    forward Euler and RK4 step with, bit for bit.
     """
     rtol = positive("rtol", rtol)
     atol = positive("atol", atol)
-    terms = planar_terms(setup.sources)
-
-    def rhs(t, y):
-        return kelly_model.derivatives(terms, setup.alpha, setup.robot, tuple(y))[0]
-
+    rhs = kelly_rates(setup)
     y0 = (*setup.start, setup.u0, setup.v0, setup.theta0, setup.omega0)
     sol = solve_ivp(rhs, (0.0, kelly_model.n_steps(setup.t_final, setup.h) * setup.h), y0, method="DOP853",
                     rtol=rtol, atol=atol)
     if not sol.success:
         raise ValueError(f"solve_ivp failed on {setup.experiment}: {sol.message}")
     return sol.y[:, -1]
+
+
+def kelly_rates(setup):
+    """rhs(t, y): d/dt (x, y, u, v, theta, Omega) of eq 5 under the law of eqs 20-23 for `setup`.
+
+    It is the RK4 stage of `varp.kelly.compiled` (the model's thrust law and plant compiled, with
+    grad V of eq 7), which gives `varp.kelly.model.derivatives`' rates bit for bit
+    (tests/test_numerics.py) at a third of the cost of a Python call: a DOP853 reference at
+    rtol 1e-13 takes some 10^5 evaluations.
+    """
+    src = np.array([kelly_compiled.source_row(s) for s in setup.sources], dtype=float)
+    m, mu, J, psi, r_f = kelly_compiled.robot_array(setup.robot)
+    alpha = float(setup.alpha)
+    stage = kelly_compiled._kelly_stage
+
+    def rhs(t, y):
+        return stage(src, alpha, m, mu, J, psi, r_f, y[0], y[1], y[2], y[3], y[4], y[5])[:6]
+
+    return rhs
 
 
 def kelly_final(setup) -> np.ndarray:
