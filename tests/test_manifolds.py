@@ -202,3 +202,25 @@ def test_latlon_round_trip_and_aimed_velocity():
     assert np.allclose(quarter_turn(Euclidean(2), [0.0, 0.0], [1.0, 0.0]), [0.0, 1.0])
     with pytest.raises(ValueError, match="2-dimensional"):
         quarter_turn(Sphere(3), [1.0, 0, 0, 0], [0, 1.0, 0, 0])
+
+
+def test_the_float_checks_of_a_few_points_accept_and_refuse_as_the_array_checks():
+    """Sphere's checks of a few points (the step loops' case) run in floats; they must accept and
+    refuse exactly what the array checks do, just inside and just outside the tolerance."""
+    from varp.manifolds.sphere import _is_tangent, _on_sphere
+    S = Sphere(2)
+    tol = S.point_tol
+    rng = np.random.default_rng(7)
+    for x in latlon_to_point(rng.uniform(-90, 90, 40), rng.uniform(-180, 180, 40)):
+        for r in (1.0, 1.0 + 0.5 * tol, 1.0 - 0.5 * tol, 1.0 + 3.0 * tol, 1.0 - 3.0 * tol):
+            assert _on_sphere([(r * x).tolist()], tol) == (abs(np.linalg.norm(r * x) - 1.0) <= tol)
+        v = S.project(x, rng.normal(size=3))
+        for lean in (0.0, 0.5 * tol, 3.0 * tol):
+            w = v + lean * max(1.0, float(np.linalg.norm(v))) * x
+            assert _is_tangent(x.tolist(), w.tolist(), tol) == (abs(x @ w) <= tol * max(1.0, np.linalg.norm(w)))
+    with pytest.raises(ValueError, match="exp: x .*not on the sphere"):
+        S.exp(np.array([1.0, 0.0, 1e-3]), np.zeros(3))
+    with pytest.raises(ValueError, match="log: y .*not on the sphere"):
+        S.log(np.array([1.0, 0.0, 0.0]), np.array([[0.0, 1.0, 0.0], [0.0, 1.001, 0.0]]))
+    with pytest.raises(ValueError, match="exp: v .*not tangent"):
+        S.exp(np.array([1.0, 0.0, 0.0]), np.array([1e-3, 1.0, 0.0]))
