@@ -131,3 +131,15 @@ def test_global_error_units():
     assert N.global_error("sphere", [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]) == pytest.approx(math.pi / 2)
     with pytest.raises(ValueError, match="model must be"):
         N.global_error("plane", [0.0], [0.0])
+
+
+def test_metrics_across_on_threads_gives_the_runs_one_at_a_time():
+    """workers > 1 runs the (experiment, variant) tasks on threads; the metrics are those of the
+    runs made one at a time, each in its place."""
+    variants = [("euler", 0.02), ("rk4", 0.04)]
+    threaded = N.metrics_across("kelly", variants, ["fig02", "fig03", "fig08"], workers=2)
+    single = N.metrics_across("kelly", variants, ["fig02", "fig03", "fig08"], workers=1, progress=False)
+    assert list(threaded) == list(single) and all(list(threaded[v]) == list(single[v]) for v in single)
+    assert repr(threaded) == repr(single)
+    sphere = N.metrics_across("sphere", [("heun", 0.02)], ["fig15a", "fig17"], workers=2)
+    assert repr(sphere) == repr(N.metrics_across("sphere", [("heun", 0.02)], ["fig15a", "fig17"], workers=1))
