@@ -346,15 +346,18 @@ def test_one_point_verbs_equal_the_stacked_verbs_bit_for_bit():
     for i in range(len(w)):
         t, wi = angle_axis(M[i])
         assert t == stacked_t[i] and np.array_equal(wi, stacked_w[i])
-        assert np.array_equal(hat(w[i]), K[i]) and np.array_equal(vee(M[i]), vee(M[i:i + 1])[0])
-        assert np.array_equal(expm_so3(w[i]), E[i])
+        t1, w1 = angle_axis(M[i:i + 1])                               # a stack of one takes the float path too
+        assert t1.shape == (1,) and t1[0] == stacked_t[i] and np.array_equal(w1[0], stacked_w[i])
+        assert np.array_equal(hat(w[i]), K[i]) and np.array_equal(hat(w[i:i + 1])[0], K[i])
+        assert np.array_equal(vee(M[i]), vee(M)[i]) and np.array_equal(expm_so3(w[i]), E[i])
+        assert np.array_equal(expm_so3(w[i:i + 1])[0], E[i])
     R, Q = random_rotations(60, 43), random_rotations(60, 44)
     U = tangents(R)
+    exp, log, dist, transport = G.exp(R, U), G.log(R, Q), G.dist(R, Q), G.transport(R, Q, U)
     for i in range(len(R)):
-        assert np.array_equal(G.exp(R[i], U[i]), G.exp(R[i:i + 1], U[i:i + 1])[0])
-        assert np.array_equal(G.log(R[i], Q[i]), G.log(R[i:i + 1], Q[i:i + 1])[0])
-        assert G.dist(R[i], Q[i]) == G.dist(R[i:i + 1], Q[i:i + 1])[0]
-        assert np.array_equal(G.transport(R[i], Q[i], U[i]), G.transport(R[i:i + 1], Q[i:i + 1], U[i:i + 1])[0])
+        assert np.array_equal(G.exp(R[i], U[i]), exp[i]) and np.array_equal(G.log(R[i], Q[i]), log[i])
+        assert np.array_equal(G.log(R[i], Q[i:i + 1])[0], log[i])
+        assert G.dist(R[i], Q[i]) == dist[i] and np.array_equal(G.transport(R[i], Q[i], U[i]), transport[i])
 
 
 def test_one_point_checks_accept_and_refuse_as_the_array_checks():

@@ -40,9 +40,9 @@ _EPS = float(np.finfo(float).eps)
 def hat(w) -> np.ndarray:
     """The skew matrix w^ of w in R^3 (shape (..., 3) -> (..., 3, 3)), with w^ a = w x a."""
     w = np.asarray(w, dtype=float)
-    if w.shape == (3,):   # one vector (the step loops): the same entries, without nine array writes
-        w1, w2, w3 = w.tolist()
-        return np.array([[0.0, -w3, w2], [w3, 0.0, -w1], [-w2, w1, 0.0]])
+    if w.size == 3 and w.ndim:   # one vector (the step loops): the same entries, without nine array writes
+        w1, w2, w3 = w.ravel().tolist()
+        return np.array([[0.0, -w3, w2], [w3, 0.0, -w1], [-w2, w1, 0.0]]).reshape(w.shape[:-1] + (3, 3))
     K = np.zeros(w.shape[:-1] + (3, 3))
     K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -w[..., 2], w[..., 1], -w[..., 0]
     K[..., 1, 0], K[..., 2, 0], K[..., 2, 1] = w[..., 2], -w[..., 1], w[..., 0]
@@ -52,9 +52,9 @@ def hat(w) -> np.ndarray:
 def vee(A) -> np.ndarray:
     """The vector w of the skew part (A - A^T)/2 of A (shape (..., 3, 3) -> (..., 3)); vee(hat(w)) = w."""
     A = np.asarray(A, dtype=float)
-    if A.shape == (3, 3):   # one matrix: the same differences, in floats
-        (a11, a12, a13), (a21, a22, a23), (a31, a32, a33) = A.tolist()
-        return np.array([0.5 * (a32 - a23), 0.5 * (a13 - a31), 0.5 * (a21 - a12)])
+    if A.size == 9 and A.ndim >= 2:   # one matrix: the same differences, in floats
+        (a11, a12, a13), (a21, a22, a23), (a31, a32, a33) = A.reshape(3, 3).tolist()
+        return np.array([0.5 * (a32 - a23), 0.5 * (a13 - a31), 0.5 * (a21 - a12)]).reshape(A.shape[:-2] + (3,))
     w = np.empty(A.shape[:-2] + (3,))
     w[..., 0] = 0.5 * (A[..., 2, 1] - A[..., 1, 2])
     w[..., 1] = 0.5 * (A[..., 0, 2] - A[..., 2, 0])
@@ -77,8 +77,8 @@ def _T(M):
 def expm_so3(w) -> np.ndarray:
     """Rodrigues' formula expm(w^) = I + sinc(t) w^ + (1/2) sinc^2(t/2) w^ w^, t = |w|, exact at t = 0."""
     w = np.asarray(w, dtype=float)
-    if w.shape == (3,):   # one vector: t and the two sincs as floats, the same operations
-        w1, w2, w3 = w.tolist()
+    if w.size == 3 and w.ndim:   # one vector: t and the two sincs as floats, the same operations
+        w1, w2, w3 = w.ravel().tolist()
         t = math.sqrt(w1 * w1 + w2 * w2 + w3 * w3)
         K = hat(w)
         return _I3 + _sinc(t / np.pi) * K + (0.5 * _sinc(t / (2.0 * np.pi)) ** 2) * (K @ K)
@@ -103,15 +103,12 @@ def angle_axis(M):
     for cos t < 0 the axis u comes from the symmetric part, u u^T = (sym M - cos t I)/(1 - cos t), its
     sign from vee(M) = sin t u, so no division by the vanishing sin t near pi.
     """
-    if np.shape(M) == (3, 3):   # one rotation: sin and cos as floats, the same operations
-        (m11, m12, m13), (m21, m22, m23), (m31, m32, m33) = np.asarray(M, dtype=float).tolist()
-        a1, a2, a3 = 0.5 * (m32 - m23), 0.5 * (m13 - m31), 0.5 * (m21 - m12)
-        s = math.sqrt(a1 * a1 + a2 * a2 + a3 * a3)
-        c = 0.5 * (m11 + m22 + m33 - 1.0)
-        if c >= 0.0:
-            t = np.arctan2(s, c)
-            f = t / s if s > 0.0 else 1.0
-            return t, np.array([f * a1, f * a2, f * a3])
+    shape = np.shape(M)
+    if shape == (3, 3):     # one rotation (the step loops' case): in floats, the same operations
+        return _angle_axis_one(np.asarray(M, dtype=float).tolist())
+    if shape[-2:] == (3, 3) and math.prod(shape[:-2]) == 1:
+        t, w = _angle_axis_one(np.asarray(M, dtype=float).reshape(3, 3).tolist())
+        return np.full(shape[:-2], t), w.reshape(shape[:-2] + (3,))
     a = vee(M)
     s = np.sqrt((a * a).sum(axis=-1))
     c = 0.5 * (np.trace(M, axis1=-2, axis2=-1) - 1.0)
@@ -128,6 +125,30 @@ def angle_axis(M):
     sign = np.where((u * a).sum(axis=-1) < 0.0, -1.0, 1.0)
     w_nearpi = (sign * t)[..., None] * u
     return t, np.where(far[..., None], w_nearpi, w_near0)
+
+
+def _angle_axis_one(m: list):
+    """`angle_axis` of one rotation given as rows of floats: each number is computed by the same
+    operations, in the same order, as the array code computes it, so the result is the same to the
+    last bit (tests/test_so3.py), without the array set-up that dominates the cost of a 3x3."""
+    (m11, m12, m13), (m21, m22, m23), (m31, m32, m33) = m
+    a = (0.5 * (m32 - m23), 0.5 * (m13 - m31), 0.5 * (m21 - m12))
+    s = math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+    c = 0.5 * (m11 + m22 + m33 - 1.0)
+    t = np.arctan2(s, c)
+    if not c < 0.0:
+        f = t / s if s > 0.0 else 1.0
+        return t, np.array([f * a[0], f * a[1], f * a[2]])
+    den = max(1.0 - c, 1.0)
+    B = [[(0.5 * (m[i][j] + m[j][i]) - c * (1.0 if i == j else 0.0)) / den for j in range(3)] for i in range(3)]
+    k = 0                   # the first largest diagonal entry, as numpy's argmax
+    for j in (1, 2):
+        if B[j][j] > B[k][k]:
+            k = j
+    r = math.sqrt(max(B[k][k], 1e-300))
+    u = (B[0][k] / r, B[1][k] / r, B[2][k] / r)
+    st = (-1.0 if u[0] * a[0] + u[1] * a[1] + u[2] * a[2] < 0.0 else 1.0) * t
+    return t, np.array([st * u[0], st * u[1], st * u[2]])
 
 
 def _is_rotation(r: list, tol: float) -> bool:
