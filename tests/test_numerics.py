@@ -53,7 +53,8 @@ def test_the_references_right_hand_side_is_the_models_bit_for_bit():
         setup = kelly_setup(e)
         rhs, terms = N.kelly_rates(setup), planar_terms(setup.sources)
         y0 = np.array([*setup.start, setup.u0, setup.v0, setup.theta0, setup.omega0])
-        for y in y0 + rng.normal(size=(50, 6)) * np.array([1.0, 1.0, 0.1, 0.1, 3.0, 0.5]) ** rng.integers(0, 3, size=(50, 1)):
+        spread = np.array([1.0, 1.0, 0.1, 0.1, 3.0, 0.5]) * 10.0 ** rng.integers(-1, 2, size=(50, 1))
+        for y in y0 + rng.normal(size=(50, 6)) * spread:
             model = kelly_model.derivatives(terms, setup.alpha, setup.robot, tuple(y))[0]
             assert rhs(0.0, y) == tuple(model), e
 
