@@ -40,7 +40,7 @@ _EPS = float(np.finfo(float).eps)
 def hat(w) -> np.ndarray:
     """The skew matrix w^ of w in R^3 (shape (..., 3) -> (..., 3, 3)), with w^ a = w x a."""
     w = np.asarray(w, dtype=float)
-    if w.size == 3 and w.ndim:   # one vector (the step loops): the same entries, without nine array writes
+    if w.size == 3 and w.shape[-1:] == (3,):   # one vector (the step loops): the same entries, without nine array writes
         w1, w2, w3 = w.ravel().tolist()
         return np.array([[0.0, -w3, w2], [w3, 0.0, -w1], [-w2, w1, 0.0]]).reshape(w.shape[:-1] + (3, 3))
     K = np.zeros(w.shape[:-1] + (3, 3))
@@ -52,7 +52,7 @@ def hat(w) -> np.ndarray:
 def vee(A) -> np.ndarray:
     """The vector w of the skew part (A - A^T)/2 of A (shape (..., 3, 3) -> (..., 3)); vee(hat(w)) = w."""
     A = np.asarray(A, dtype=float)
-    if A.size == 9 and A.ndim >= 2:   # one matrix: the same differences, in floats
+    if A.size == 9 and A.shape[-2:] == (3, 3):   # one matrix: the same differences, in floats
         (a11, a12, a13), (a21, a22, a23), (a31, a32, a33) = A.reshape(3, 3).tolist()
         return np.array([0.5 * (a32 - a23), 0.5 * (a13 - a31), 0.5 * (a21 - a12)]).reshape(A.shape[:-2] + (3,))
     w = np.empty(A.shape[:-2] + (3,))
@@ -77,7 +77,7 @@ def _T(M):
 def expm_so3(w) -> np.ndarray:
     """Rodrigues' formula expm(w^) = I + sinc(t) w^ + (1/2) sinc^2(t/2) w^ w^, t = |w|, exact at t = 0."""
     w = np.asarray(w, dtype=float)
-    if w.size == 3 and w.ndim:   # one vector: t and the two sincs as floats, the same operations
+    if w.size == 3 and w.shape[-1:] == (3,):   # one vector: t and the two sincs as floats, the same operations
         w1, w2, w3 = w.ravel().tolist()
         t = math.sqrt(w1 * w1 + w2 * w2 + w3 * w3)
         K = hat(w)
