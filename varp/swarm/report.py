@@ -143,7 +143,9 @@ def _cost(job: dict) -> float:
 def _scanned(job: dict, limits: dict, known=()) -> dict:
     """One size-scan run summarised (`scan_summary` and the last frame's `ring_radii`); a run in
     `known` that started alike and ran at least as long gives its first frames instead of a new run."""
-    run = next((r for r in (head_of(k, job) for k in known) if r is not None), None) or simulate(**job)
+    run = next((r for r in (head_of(k, job) for k in known) if r is not None), None)
+    if run is None:
+        run = simulate(**job)
     return dict(scan_summary(run, limits), **ring_radii(run.x[-1]))
 
 
