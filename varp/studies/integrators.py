@@ -45,7 +45,6 @@ from ..mvarp import compiled as sphere_compiled
 from ..mvarp.metrics import metrics as sphere_metrics
 from ..mvarp.setups import sphere_rows, sphere_setup
 from ..paths import DATA, SETTINGS
-from ..potentials import planar_terms
 from ..tables import read_settings
 
 DEFAULT_RTOL = 1e-12
@@ -87,21 +86,37 @@ def sphere_at(panel: str, h: float, method: str = "euler", duration: float | Non
 def kelly_ivp(setup, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_RTOL) -> np.ndarray:
     """The state (x, y, u, v, theta, Omega) at t_final by `solve_ivp` (DOP853, adaptive steps).
 
-    The right-hand side is `varp.kelly.model.derivatives`, the one that forward Euler and RK4 step with.
+    The right-hand side is `kelly_rates`: the rates of `varp.kelly.model.derivatives`, the ones that
+    forward Euler and RK4 step with, bit for bit.
     """
     rtol = positive("rtol", rtol)
     atol = positive("atol", atol)
-    terms = planar_terms(setup.sources)
-
-    def rhs(t, y):
-        return kelly_model.derivatives(terms, setup.alpha, setup.robot, tuple(y))[0]
-
+    rhs = kelly_rates(setup)
     y0 = (*setup.start, setup.u0, setup.v0, setup.theta0, setup.omega0)
     sol = solve_ivp(rhs, (0.0, kelly_model.n_steps(setup.t_final, setup.h) * setup.h), y0, method="DOP853",
                     rtol=rtol, atol=atol)
     if not sol.success:
         raise ValueError(f"solve_ivp failed on {setup.experiment}: {sol.message}")
     return sol.y[:, -1]
+
+
+def kelly_rates(setup):
+    """rhs(t, y): d/dt (x, y, u, v, theta, Omega) of eq 5 under the law of eqs 20-23 for `setup`.
+
+    It is the RK4 stage of `varp.kelly.compiled` (the model's thrust law and plant compiled, with
+    grad V of eq 7), which gives `varp.kelly.model.derivatives`' rates bit for bit
+    (tests/test_numerics.py) at a third of the cost of a Python call: a DOP853 reference at
+    rtol 1e-13 takes some 10^5 evaluations.
+    """
+    src = np.array([kelly_compiled.source_row(s) for s in setup.sources], dtype=float)
+    m, mu, J, psi, r_f = kelly_compiled.robot_array(setup.robot)
+    alpha = float(setup.alpha)
+    stage = kelly_compiled._kelly_stage
+
+    def rhs(t, y):
+        return stage(src, alpha, m, mu, J, psi, r_f, y[0], y[1], y[2], y[3], y[4], y[5])[:6]
+
+    return rhs
 
 
 def kelly_final(setup) -> np.ndarray:
@@ -254,6 +269,10 @@ def _check_variants(model: str, variants) -> list:
     return checked
 
 
+def _call(fn, args: tuple):
+    return fn(*args)
+
+
 def metrics_across(model: str, variants: list, experiments: list | None = None, *, compiled: bool = True,
                    client=None, workers: int = 2, progress: bool | None = None) -> dict:
     """{variant label: {experiment: metrics}} for each (method, h) variant and experiment.
@@ -261,8 +280,11 @@ def metrics_across(model: str, variants: list, experiments: list | None = None, 
     Kelly runs use `varp.kelly.compiled` (bit for bit `varp.kelly.simulate`). S^2 runs use
     `varp.mvarp.compiled` when `compiled` (same scheme as `varp.mvarp.simulate`, equal to rounding, a hundred
     times faster at h = 0.001), else `varp.mvarp.simulate` itself, as notebook 04 does. One task per
-    (experiment, variant) goes to `varp.batch.map_tasks` (the local process pool by default, or a
-    Dask `client`), longest first.
+    (experiment, variant), longest first, runs on `workers` threads of this process
+    (`varp.batch.run_threads`: the compiled loops release the GIL), or with a Dask `client` through
+    `varp.batch.map_tasks`. Not a local process pool: each of its workers spends some 3 s of CPU
+    importing numpy, pandas, scipy and numba, more than notebook 05's runs of a cell take in all
+    (about 5 s for the Kelly variants). `progress` shows a bar where runs go one at a time or to Dask.
     """
     checked = _check_variants(model, variants)
     rows = kelly_rows() if model == "kelly" else sphere_rows()
@@ -276,8 +298,12 @@ def metrics_across(model: str, variants: list, experiments: list | None = None, 
             * (4.0 if method == "rk4" else 2.0 if method == "heun" else 1.0) for e, method, h in tasks]
     order = sorted(range(len(tasks)), key=lambda k: -cost[k])   # longest first: the pool balances
     extra = () if model == "kelly" else (bool(compiled),)
-    done = batch.map_tasks(fn, [tasks[k] + extra for k in order], client=client, workers=workers,
-                           progress=progress, label=f"{model} runs", unit="run")
+    ordered = [tasks[k] + extra for k in order]
+    if client is None and positive_int("workers", workers) > 1:
+        done = batch.run_threads(_call, [dict(fn=fn, args=t) for t in ordered], workers=workers)
+    else:
+        done = batch.map_tasks(fn, ordered, client=client, workers=workers, progress=progress,
+                               label=f"{model} runs", unit="run")
     results = [None] * len(tasks)
     for k, r in zip(order, done):
         results[k] = r
