@@ -105,8 +105,10 @@ LIE_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp
 LIE_NB := notebooks/09_lie_groups_and_energy.ipynb
 LIE_FIGS := figures/attitude_slews.png
 
-# Longest first, so that `make -j2` keeps both cores busy to the end.
-FIGURES := $(SUPPORT_FIGS) $(MAPS_FIGS) $(FLEET_FIGS) $(SWARM_FIGS) $(LIE_FIGS) $(NUMERICS_FIGS) $(KELLY_FIGS) $(SPHERE_FIGS)
+# Longest first, so that `make -j2` keeps both cores busy to the end (benchmarks/build.py measures
+# each batch: support 77 s, swarm 66, maps 58, fleets 44, each Kelly batch 37, numerics 26, lie 15,
+# each sphere batch 10).
+FIGURES := $(SUPPORT_FIGS) $(SWARM_FIGS) $(MAPS_FIGS) $(FLEET_FIGS) $(KELLY_FIGS) $(NUMERICS_FIGS) $(LIE_FIGS) $(SPHERE_FIGS)
 # One `make figures` at a time in a tree: a second one, started while the first runs, stops at once
 # with a clear message instead of racing it for the same staging folders.
 FIGURES_LOCK := build/.figures.lock
@@ -120,6 +122,17 @@ figures: | $(STAMP)
 	    "(it holds $(FIGURES_LOCK)); wait for it to finish" >&2; fi; exit $$rc
 all-figures: $(FIGURES)
 
+# make figures' notebook runs draw no inline copies of their figures: a kernel configured with no
+# figure formats shows a figure as its one-line text, instead of drawing it once more (twice, with
+# bbox_inches="tight") into build/runs/, which nobody reads. The PNGs and PDFs saved in figures/ are
+# the result; the committed notebooks, `make notebooks`, `make test` and `make lab` keep their previews.
+BATCH_IPYTHON := build/ipython
+BATCH_KERNEL := IPYTHONDIR=$(CURDIR)/$(BATCH_IPYTHON)
+BATCH_CONFIG := $(BATCH_IPYTHON)/profile_default/ipython_kernel_config.py
+$(BATCH_CONFIG): Makefile
+	@mkdir -p $(@D)
+	@echo "c.InlineBackend.figure_formats = set()   # written by make: no inline previews in make figures" > $@
+
 # The numba loops compiled once, two parts side by side, before any notebook runs (varp/warm.py): the
 # notebooks then load them from numba's cache instead of each compiling them again after a change.
 COMPILED := build/.compiled
@@ -127,6 +140,8 @@ $(COMPILED): $(shell find varp -name '*.py') | $(STAMP)
 	@mkdir -p $(@D)
 	@$(PY) -m varp warm kelly & pid=$$!; $(PY) -m varp warm sphere swarm; wait $$pid
 	@touch $@
+# What every notebook run of make figures needs first (order-only: none of them makes a figure stale).
+RUNNER := $(STAMP) $(COMPILED) $(BATCH_CONFIG)
 
 build/params/kelly/.split: data/kelly_experiments.csv $(CORE_SRC) varp/kelly/setups.py | $(STAMP)
 	$(PY) -m varp split $< $(@D)
@@ -149,7 +164,7 @@ define run_batch
 	if [[ -z $$stale ]]; then exit 0; fi; \
 	echo "==> figures of $$stale ($(2))"; start=$$(date +%s.%N); \
 	rm -rf build/staging/$(1) && mkdir -p build/staging/$(1) build/runs; \
-	VARP_PREVIEW=0 $(PAPERMILL) $(2) build/runs/$(1).ipynb -p experiment "$$stale" -p figures_dir ../build/staging/$(1) $(5) \
+	$(BATCH_KERNEL) $(PAPERMILL) $(2) build/runs/$(1).ipynb -p experiment "$$stale" -p figures_dir ../build/staging/$(1) $(5) \
 	  || { echo "make figures: experiment $$stale failed; the figures are unchanged (see build/runs/$(1).ipynb)" >&2; \
 	       exit 1; }; \
 	for id in $$stale; do mv -f build/staging/$(1)/$$id.pdf figures/$$id.pdf; \
@@ -161,10 +176,10 @@ endef
 KELLY_BATCH_1 := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {if (n++ % 2 == 0) print $$1}' data/kelly_experiments.csv)
 KELLY_BATCH_2 := $(filter-out $(KELLY_BATCH_1),$(KELLY_IDS))
 $(call paper_figs,$(KELLY_BATCH_1)) &: PARAMS = build/params/kelly/%.json
-$(call paper_figs,$(KELLY_BATCH_1)) &: $(KELLY_BATCH_1:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP) $(COMPILED)
+$(call paper_figs,$(KELLY_BATCH_1)) &: $(KELLY_BATCH_1:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(RUNNER)
 	$(call run_batch,kelly_1,$(KELLY_NB),$(KELLY_BATCH_1),$(KELLY_SRC))
 $(call paper_figs,$(KELLY_BATCH_2)) &: PARAMS = build/params/kelly/%.json
-$(call paper_figs,$(KELLY_BATCH_2)) &: $(KELLY_BATCH_2:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(STAMP) $(COMPILED)
+$(call paper_figs,$(KELLY_BATCH_2)) &: $(KELLY_BATCH_2:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(RUNNER)
 	$(call run_batch,kelly_2,$(KELLY_NB),$(KELLY_BATCH_2),$(KELLY_SRC))
 
 # The sphere table has one row per panel (fig15a ... fig15d); a figure depends on its panels' rows.
@@ -179,11 +194,11 @@ SPHERE_BATCH_2 := $(filter-out $(SPHERE_BATCH_1),$(SPHERE_IDS))
 sphere_rows_of = $(filter build/params/sphere/$(1)%,$(SPHERE_PANELS:%=build/params/sphere/%.json))
 $(call paper_figs,$(SPHERE_BATCH_1)) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
 $(call paper_figs,$(SPHERE_BATCH_1)) &: $(foreach f,$(SPHERE_BATCH_1),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
-                                     $(SPHERE_SRC) | $(STAMP) $(COMPILED)
+                                     $(SPHERE_SRC) | $(RUNNER)
 	$(call run_batch,sphere_1,$(SPHERE_NB),$(SPHERE_BATCH_1),$(SPHERE_SRC))
 $(call paper_figs,$(SPHERE_BATCH_2)) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
 $(call paper_figs,$(SPHERE_BATCH_2)) &: $(foreach f,$(SPHERE_BATCH_2),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
-                                     $(SPHERE_SRC) | $(STAMP) $(COMPILED)
+                                     $(SPHERE_SRC) | $(RUNNER)
 	$(call run_batch,sphere_2,$(SPHERE_NB),$(SPHERE_BATCH_2),$(SPHERE_SRC))
 
 # $(call run_group,NAME,NOTEBOOK,FIGURES[,EXTRA[,DATA]]): one papermill run that makes several figures
@@ -191,7 +206,7 @@ $(call paper_figs,$(SPHERE_BATCH_2)) &: $(foreach f,$(SPHERE_BATCH_2),$(call sph
 define run_group
 	@echo "==> $(1) figures ($(2))"
 	@rm -rf build/staging/$(1) && mkdir -p build/staging/$(1) build/runs && date +%s.%N > build/.started.$(1)
-	@VARP_PREVIEW=0 $(PAPERMILL) $(2) build/runs/$(1).ipynb -p figures_dir ../build/staging/$(1) $(4) \
+	@$(BATCH_KERNEL) $(PAPERMILL) $(2) build/runs/$(1).ipynb -p figures_dir ../build/staging/$(1) $(4) \
 	  || { echo "make figures: the $(1) notebook failed; its figures are unchanged (see build/runs/$(1).ipynb)" >&2; exit 1; }
 	@for f in $(3); do test -f build/staging/$(1)/$$(basename $$f) \
 	  || { echo "make figures: the $(1) notebook did not make $$f" >&2; exit 1; }; done
@@ -204,26 +219,26 @@ define run_group
 	  rm -f build/.started.$(1)
 endef
 
-$(SWARM_FIGS) &: data/swarm_experiments.csv $(SWARM_NB) $(SWARM_SRC) | $(STAMP) $(COMPILED)
+$(SWARM_FIGS) &: data/swarm_experiments.csv $(SWARM_NB) $(SWARM_SRC) | $(RUNNER)
 	$(call run_group,swarm,$(SWARM_NB),$(SWARM_FIGS),-p full_size True)
 
-$(NUMERICS_FIGS) &: $(NUMERICS_NB) $(NUMERICS_SRC) | $(STAMP) $(COMPILED)
+$(NUMERICS_FIGS) &: $(NUMERICS_NB) $(NUMERICS_SRC) | $(RUNNER)
 	$(call run_group,numerics,$(NUMERICS_NB),$(NUMERICS_FIGS))
 
 # 200 draws of the unstated values and 50 of the +-5 % study per model (the committed notebook reads
 # the tables this writes; tests/test_claims.py runs it with 2 draws).
-$(SUPPORT_FIGS) $(SUPPORT_DATA) &: $(SUPPORT_NB) $(SUPPORT_SRC) | $(STAMP) $(COMPILED)
+$(SUPPORT_FIGS) $(SUPPORT_DATA) &: $(SUPPORT_NB) $(SUPPORT_SRC) | $(RUNNER)
 	$(call run_group,support,$(SUPPORT_NB),$(SUPPORT_FIGS),$(SUPPORT_PARAMS),$(SUPPORT_DATA))
 
-$(FLEET_FIGS) &: $(FLEET_NB) $(FLEET_SRC) | $(STAMP) $(COMPILED)
+$(FLEET_FIGS) &: $(FLEET_NB) $(FLEET_SRC) | $(RUNNER)
 	$(call run_group,fleets,$(FLEET_NB),$(FLEET_FIGS),-p support_draws 30)
 
-$(LIE_FIGS) &: $(LIE_NB) $(LIE_SRC) | $(STAMP) $(COMPILED)
+$(LIE_FIGS) &: $(LIE_NB) $(LIE_SRC) | $(RUNNER)
 	$(call run_group,lie,$(LIE_NB),$(LIE_FIGS))
 
 # The full-size maps (100 x 100), adaptive; the committed notebook runs CI-sized 24 x 24 grids and
 # compares them with brute force (benchmarks/maps.py does that at full size).
-$(MAPS_FIGS) &: $(MAPS_NB) $(MAPS_SRC) | $(STAMP) $(COMPILED)
+$(MAPS_FIGS) &: $(MAPS_NB) $(MAPS_SRC) | $(RUNNER)
 	$(call run_group,maps,$(MAPS_NB),$(MAPS_FIGS),-p full_size True -p compare_brute_force False)
 
 # ---------------------------------------------------------------- tests

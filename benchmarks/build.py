@@ -53,6 +53,9 @@ def main(argv=None):
             if path.is_file() and "__pycache__" not in path.parts:
                 os.utime(path, (now, now))
     wall, log = run_make([f"-j{args.jobs}", "figures"])
+    saved = ROOT / "build" / "benchmarks" / "build.log"
+    saved.parent.mkdir(parents=True, exist_ok=True)
+    saved.write_text(log)
     batches = sorted(((float(s), name, int(n)) for name, n, s in
                       (m.groups() for m in map(LINE.match, log.splitlines()) if m)), reverse=True)
     print(f"make -j{args.jobs} figures, every figure remade: {wall:.1f} s "
@@ -62,8 +65,8 @@ def main(argv=None):
     total = sum(b[0] for b in batches)
     for seconds, name, n in batches:
         print(f"{name:<12} {n:>5} {seconds:8.1f} {100 * seconds / total:16.0f} %")
-    print(f"{'sum':<12} {'':>5} {total:8.1f}   (core-seconds of the notebook runs; wall {wall:.1f} s "
-          f"on {args.jobs} cores)")
+    print(f"{'sum':<12} {'':>5} {total:8.1f}   (the notebook runs' seconds; wall {wall:.1f} s on "
+          f"{args.jobs} cores; make's output in {saved.relative_to(ROOT)})")
     noop, _ = run_make(["figures"])
     print(f"make figures again, nothing changed: {noop:.2f} s")
     status = subprocess.run(["git", "status", "--short", "figures", "data"], cwd=ROOT, capture_output=True,

@@ -5,6 +5,7 @@ import os
 import shutil
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -166,3 +167,28 @@ def test_a_second_make_figures_is_refused_while_one_runs(project_copy):
     finally:
         os.killpg(holder.pid, signal.SIGKILL)
         holder.wait()
+
+
+def test_make_figures_kernels_draw_no_inline_previews(tmp_path):
+    """The kernel make figures runs its notebooks in (IPYTHONDIR=build/ipython) has no figure
+    formats: a figure shows as its text, and is not drawn again into the run's notebook."""
+    import nbformat
+
+    subprocess.run(["make", "--no-print-directory", "build/ipython/profile_default/ipython_kernel_config.py"],
+                   cwd=ROOT, check=True, capture_output=True)
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell("%matplotlib inline\nimport matplotlib.pyplot as plt\n"
+                                          "from matplotlib.figure import Figure"),
+                nbformat.v4.new_code_cell("plt.plot([0, 1])\nfig = Figure()\nfig.add_subplot().plot([1, 0])\nfig")]
+    nbformat.write(nb, tmp_path / "in.ipynb")
+
+    def outputs(env):
+        subprocess.run([sys.executable, "-m", "papermill", "-k", "python3", "--no-progress-bar", "--log-level",
+                        "ERROR", str(tmp_path / "in.ipynb"), str(tmp_path / "out.ipynb")],
+                       env=env, check=True, capture_output=True, timeout=120)
+        return [sorted(o.get("data", {})) for o in nbformat.read(tmp_path / "out.ipynb", 4).cells[1].outputs]
+
+    batch = dict(os.environ, IPYTHONDIR=str(ROOT / "build" / "ipython"))
+    assert outputs(batch) == [["text/plain"], ["text/plain"]]
+    plain = {k: v for k, v in os.environ.items() if k != "IPYTHONDIR"}
+    assert outputs(plain) == [["image/png", "text/plain"], ["image/png", "text/plain"]]

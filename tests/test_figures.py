@@ -107,17 +107,3 @@ def test_a_settled_layout_is_frozen_and_draws_as_its_second_pass(tmp_path):
     assert [ax.get_position().bounds for ax in frozen.axes] == positions   # a draw moves nothing
     settle_layout(frozen)                          # frozen already: nothing to do
     assert save_paper_figure(frozen, tmp_path, "f").exists() and (tmp_path / "f.pdf").exists()
-
-
-def test_preview_is_left_out_only_when_asked(monkeypatch):
-    from varp.io import preview
-
-    fig = object()
-    monkeypatch.delenv("VARP_PREVIEW", raising=False)
-    assert preview(fig) is fig
-    monkeypatch.setenv("VARP_PREVIEW", "1")
-    assert preview(fig) is fig
-    monkeypatch.setenv("VARP_PREVIEW", "0")
-    assert preview(fig) is None
-    report = SphereReport("fig16", figures_dir=None)
-    assert report.show("fig16") is not None       # nothing saved: the figure is the only copy

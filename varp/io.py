@@ -84,10 +84,3 @@ def settle_layout(fig, passes: int = 2) -> None:
     for _ in range(passes):
         engine.execute(fig)
     fig.set_layout_engine("none")
-
-
-def preview(fig):
-    """`fig` for the notebook to show inline, or None when the environment variable VARP_PREVIEW is
-    0: `make figures` runs the notebooks for their saved PNGs and PDFs only, and an inline copy would
-    draw each figure once more (twice, with bbox_inches="tight") into a notebook nobody reads."""
-    return None if os.environ.get("VARP_PREVIEW", "1").strip() == "0" else fig

@@ -16,7 +16,7 @@ import pandas as pd
 
 from ..claims import ClaimsReport, claims_for, evaluate, references, support_table
 from ..figures import caption_line, parameter_text, radians_text, symbols
-from ..io import preview, save_paper_figure
+from ..io import save_paper_figure
 from ..paths import DATA
 from ..tables import pick
 from .figures import kelly_figure
@@ -85,8 +85,7 @@ class KellyReport(ClaimsReport):
                                      "lr_O", "t_final", "theta0_deg"], ("Cr_O", "lr_O"))
 
     def show(self, exp: str):
-        """Run, draw and judge one experiment; returns its Figure (None when not selected, or when it
-        was saved and VARP_PREVIEW=0 asks for no inline copy: `varp.io.preview`)."""
+        """Run, draw and judge one experiment; returns its Figure (None when not selected)."""
         if not self.is_selected(exp):
             print(f"{exp}: not selected in this run (experiment = {self.selected[0]!r})")
             return None
@@ -98,7 +97,7 @@ class KellyReport(ClaimsReport):
         if self.figures_dir is not None:
             save_paper_figure(fig, self.figures_dir, exp)
         self.judge(self.claims_table(exp))
-        return fig if self.figures_dir is None else preview(fig)
+        return fig
 
 
 def caption_parameters(row: dict) -> str:

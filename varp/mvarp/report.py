@@ -12,7 +12,7 @@ import pandas as pd
 
 from .. import claims as C
 from ..figures import caption_line
-from ..io import preview, save_paper_figure
+from ..io import save_paper_figure
 from ..paths import DATA
 from .figures import sphere_figure
 from .metrics import metrics
@@ -80,8 +80,7 @@ class SphereReport(C.ClaimsReport):
         return panel_title(panel, self.setup(panel).row)
 
     def show(self, figure: str):
-        """Run, draw and judge every selected panel of a figure; returns the Figure (None when no panel
-        is selected, or when it was saved and VARP_PREVIEW=0 asks for no inline copy: `varp.io.preview`)."""
+        """Run, draw and judge every selected panel of a figure; returns the Figure (or None)."""
         panels = [p for p in self.panels_of(figure) if self.is_selected(p)]
         if not panels:
             print(f"{figure}: not selected in this run")
@@ -95,7 +94,7 @@ class SphereReport(C.ClaimsReport):
         if self.figures_dir is not None:
             save_paper_figure(fig, self.figures_dir, figure)
         self.judge(pd.concat([self.claims_table(p) for p in panels], ignore_index=True))
-        return fig if self.figures_dir is None else preview(fig)
+        return fig
 
 
 NUMBERS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five"}
