@@ -56,7 +56,6 @@ def phases(exp: str, folder: Path) -> dict:
     from matplotlib.figure import Figure
 
     from varp.io import save_figure
-    from varp.kelly.compiled import trajectory
     from varp.kelly.figures import _surface_grid, kelly_figure, surface_view
     from varp.kelly.metrics import plot_extent
     from varp.kelly.report import KellyReport, caption_parameters
