@@ -17,6 +17,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from varp._checks import whole_number
+from varp._checks import whole_number
+from varp.attitude.report import AttitudeReport
+from varp.fleets.report import FleetReport
 from varp.kelly.report import KellyReport
 from varp.mvarp.report import SphereReport
 from varp.studies import integrators, maps
@@ -125,6 +128,23 @@ NB06 = dict(figures_dir="../build/figures", full_size=False, grid_n=None, worker
 @given(parameter=st.sampled_from(sorted(NB06)), value=ANY)
 def test_notebook_06_parameters(parameter, value):
     accepted_or_named(lambda: maps.check_parameters(**{**NB06, parameter: value}), parameter, value)
+
+
+@FUZZ
+@given(parameter=st.sampled_from(["experiment", "figures_dir", "support_draws"]), value=ANY)
+def test_notebook_08_parameters(parameter, value):
+    kwargs = {"experiment": "fleet_orbit", "figures_dir": None, "support_draws": 0, parameter: value}
+
+    def build():
+        whole_number("support_draws", kwargs["support_draws"], 0)
+        return FleetReport(kwargs["experiment"], kwargs["figures_dir"])
+    accepted_or_named(build, parameter, value)
+
+
+@FUZZ
+@given(value=ANY)
+def test_notebook_09_parameters(value):
+    accepted_or_named(lambda: AttitudeReport(figures_dir=value), "figures_dir", value)
 
 
 # --- papermill itself, on a sample ----------------------------------------------------------------------
