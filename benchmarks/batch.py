@@ -10,7 +10,7 @@ the four obstacles of the barrier), as a plain C -O2 loop measured on this machi
 steps/s per core); no trajectory stops early, so every run does exactly its steps.
 
     numba, 1 core          varp.kelly.compiled.batch(workers=1): the compiled loop in this process
-    numba, pool of 2       varp.kelly.compiled.batch(workers=2): the same loop in two worker processes
+    numba, 2 threads       varp.kelly.compiled.batch(workers=2): the same loop on two threads (it releases the GIL)
     numpy, batched         the model's functions (eqs 7, 20-23, 5) on arrays of 10,000 trajectories
     python, one run        varp.kelly.model.simulate, the reference implementation
     S^2 numba, 1 core      varp.mvarp.compiled.batch(workers=1) on Fig 15a (1 source) and Fig 20a (4)
@@ -95,7 +95,7 @@ def main(argv=None):
     rows = []
     rows.append(("Kelly  numba, 1 core", median_rate(
         lambda: kelly_batch(fig08, starts_2000, workers=1, **NO_STOP), work, args.repeats)))
-    rows.append(("Kelly  numba, pool of 2 processes", median_rate(
+    rows.append(("Kelly  numba, 2 threads", median_rate(
         lambda: kelly_batch(fig08, starts_2000, workers=2, **NO_STOP), work, args.repeats)))
     if not args.quick:
         big = starts(10_000)

@@ -91,12 +91,14 @@ def show_progress(progress=None) -> bool:
 
 
 def map_tasks(fn, tasks: list, *, client=None, workers: int = 2, progress: bool | None = None,
-              sizes: list | None = None, label: str = "tasks", unit: str = "task") -> list:
+              sizes: list | None = None, label: str = "tasks", unit: str = "task", threads: bool = False) -> list:
     """[fn(*t) for t in tasks], run on this process (workers=1), a local process pool or a Dask
     client, and returned in the order of `tasks` whichever finishes first.
 
     `fn` must be a module-level function (it is pickled to the workers). `sizes` weighs each task in
-    the progress bar (trajectories per chunk, say).
+    the progress bar (trajectories per chunk, say). `threads` runs the local workers as threads of
+    this process instead: for a compiled loop that releases the GIL (`nogil=True`), which then
+    needs no worker to start, import varp and load numba's cache (some 3 s of CPU each).
     """
     workers = positive_int("workers", workers)
     if client is not None and not callable(getattr(client, "submit", None)):
@@ -123,7 +125,7 @@ def map_tasks(fn, tasks: list, *, client=None, workers: int = 2, progress: bool 
                 results[k] = fn(*t)
                 bar.update(sizes[k])
         else:
-            pool = _pool(workers)
+            pool = ThreadPoolExecutor(max_workers=workers) if threads else _pool(workers)
             futures = {pool.submit(fn, *t): k for k, t in enumerate(tasks)}
             for fut in as_completed(futures):
                 k = futures[fut]
@@ -141,6 +143,8 @@ def map_tasks(fn, tasks: list, *, client=None, workers: int = 2, progress: bool 
         raise
     finally:
         bar.close()
+        if threads and isinstance(futures, dict):
+            pool.shutdown(wait=True, cancel_futures=True)
     return results
 
 
@@ -151,6 +155,8 @@ def run_chunks(chunk_fn, per_trajectory: tuple, shared: tuple, warm: tuple, *, c
 
     `warm` are the arguments of a one-step run, made here before the pool starts so that numba
     compiles (or loads its cache) once, and the workers load the cache instead of compiling.
+    Locally the chunks run on `workers` threads (the compiled chunks release the GIL); on a Dask
+    client, on its workers.
     """
     n = per_trajectory[0].shape[0]
     if chunk_size is None:
@@ -163,7 +169,7 @@ def run_chunks(chunk_fn, per_trajectory: tuple, shared: tuple, warm: tuple, *, c
     if client is not None or (workers > 1 and len(tasks) > 1):
         chunk_fn(*warm)
     results = map_tasks(chunk_fn, tasks, client=client, workers=workers, progress=progress,
-                        sizes=[b - a for a, b in bounds], label=label, unit="traj")
+                        sizes=[b - a for a, b in bounds], label=label, unit="traj", threads=True)
     return np.concatenate(results, axis=0)
 
 

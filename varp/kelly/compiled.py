@@ -321,9 +321,9 @@ def batch(setup, vary: dict | None = None, *, arrival_radius: float, collision_r
     stop_on : sequence of {"reached", "collided"}
         The outcomes that end a trajectory early (both by default); others run to t_final.
     client : dask.distributed.Client, optional
-        Run the chunks on this Dask cluster instead of the local process pool.
+        Run the chunks on this Dask cluster instead of local threads.
     workers : int
-        Local worker processes (2 by default); 1 runs in this process.
+        Local worker threads (2 by default; the compiled loop releases the GIL); 1 runs in this thread.
     chunk_size : int, optional
         Trajectories per chunk (default: about 8 chunks per worker, at most 2000); the result does
         not depend on it.
