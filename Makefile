@@ -133,12 +133,13 @@ $(BATCH_CONFIG): Makefile
 	@mkdir -p $(@D)
 	@echo "c.InlineBackend.figure_formats = set()   # written by make: no inline previews in make figures" > $@
 
-# The numba loops compiled once, two parts side by side, before any notebook runs (varp/warm.py): the
-# notebooks then load them from numba's cache instead of each compiling them again after a change.
+# The numba loops that several notebooks share, compiled once, two parts side by side, before those
+# notebooks run (varp/warm.py): they then load them from numba's cache instead of each compiling them
+# again after a change. The swarm notebook shares none, and starts beside it.
 COMPILED := build/.compiled
 $(COMPILED): $(shell find varp -name '*.py') | $(STAMP)
 	@mkdir -p $(@D)
-	@$(PY) -m varp warm kelly & pid=$$!; $(PY) -m varp warm sphere swarm; wait $$pid
+	@$(PY) -m varp warm kelly & pid=$$!; $(PY) -m varp warm sphere; wait $$pid
 	@touch $@
 # What every notebook run of make figures needs first (order-only: none of them makes a figure stale).
 RUNNER := $(STAMP) $(COMPILED) $(BATCH_CONFIG)
@@ -219,7 +220,7 @@ define run_group
 	  rm -f build/.started.$(1)
 endef
 
-$(SWARM_FIGS) &: data/swarm_experiments.csv $(SWARM_NB) $(SWARM_SRC) | $(RUNNER)
+$(SWARM_FIGS) &: data/swarm_experiments.csv $(SWARM_NB) $(SWARM_SRC) | $(STAMP) $(BATCH_CONFIG)
 	$(call run_group,swarm,$(SWARM_NB),$(SWARM_FIGS),-p full_size True)
 
 $(NUMERICS_FIGS) &: $(NUMERICS_NB) $(NUMERICS_SRC) | $(RUNNER)

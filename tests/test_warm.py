@@ -9,13 +9,14 @@ from varp.warm import PARTS, warm
 
 
 def test_warm_names_an_unknown_part():
-    with pytest.raises(ValueError, match=r"parts must be among \['kelly', 'sphere', 'swarm'\], got \['kely'\]"):
+    with pytest.raises(ValueError, match=r"parts must be among \['kelly', 'sphere'\], got \['kely'\]"):
         warm(["kely"])
 
 
 def test_a_warmed_cache_is_what_a_later_process_loads(tmp_path):
-    """After `warm` into an empty cache, a new process finds every loop of the part there: numba
-    reports no compilation for the Kelly trajectory and batch a notebook then runs."""
+    """After `warm` into an empty cache, a new process finds the part's loop there: numba reports
+    no compilation for the Kelly trajectory a notebook then runs (and one for the batch, which only
+    the maps use and which is not warmed)."""
     env = {"NUMBA_CACHE_DIR": str(tmp_path), "PATH": "/usr/bin:/bin"}
     subprocess.run([sys.executable, "-m", "varp", "warm", "kelly"], check=True, env=env, timeout=300)
     assert any(tmp_path.rglob("*.nbi")), "warm wrote no cache index"
@@ -28,11 +29,10 @@ def test_a_warmed_cache_is_what_a_later_process_loads(tmp_path):
         "kc.trajectory(s)\n"
         "kc.batch(s, {'start_x': np.array([1.0, 2.0, 3.0])}, arrival_radius=0.5, collision_radius=0.25,"
         " workers=1, progress=False)\n"
-        "stats = [f.stats.cache_misses for f in (kc._kelly_record, kc._kelly_batch)]\n"
-        "print(sum(sum(m.values()) for m in stats))\n")
+        "print(sum(kc._kelly_record.stats.cache_misses.values()), sum(kc._kelly_batch.stats.cache_misses.values()))\n")
     out = subprocess.run([sys.executable, "-c", script], check=True, env=env, capture_output=True, text=True,
                          timeout=300)
-    assert out.stdout.split()[-1] == "0"
+    assert out.stdout.split()[-2:] == ["0", "1"]
 
 
 def test_every_part_has_a_warmer():
