@@ -106,8 +106,8 @@ LIE_NB := notebooks/09_lie_groups_and_energy.ipynb
 LIE_FIGS := figures/attitude_slews.png
 
 # Longest first, so that `make -j2` keeps both cores busy to the end (benchmarks/build.py measures
-# each batch: support 77 s, swarm 66, maps 58, fleets 44, each Kelly batch 37, numerics 26, lie 15,
-# each sphere batch 10).
+# each batch; README, "How make figures works": support and swarm about 70 s, maps 45, fleets 42,
+# each Kelly batch 38, numerics 25, lie 15, each sphere batch 13).
 FIGURES := $(SUPPORT_FIGS) $(SWARM_FIGS) $(MAPS_FIGS) $(FLEET_FIGS) $(KELLY_FIGS) $(NUMERICS_FIGS) $(LIE_FIGS) $(SPHERE_FIGS)
 # One `make figures` at a time in a tree: a second one, started while the first runs, stops at once
 # with a clear message instead of racing it for the same staging folders.
@@ -139,7 +139,8 @@ $(BATCH_CONFIG): Makefile
 COMPILED := build/.compiled
 $(COMPILED): $(shell find varp -name '*.py') | $(STAMP)
 	@mkdir -p $(@D)
-	@$(PY) -m varp warm kelly & pid=$$!; $(PY) -m varp warm sphere; wait $$pid
+	@$(PY) -m varp warm kelly & pid=$$!; rc=0; $(PY) -m varp warm sphere || rc=$$?; \
+	  wait $$pid || rc=$$?; exit $$rc
 	@touch $@
 # What every notebook run of make figures needs first (order-only: none of them makes a figure stale).
 RUNNER := $(STAMP) $(COMPILED) $(BATCH_CONFIG)

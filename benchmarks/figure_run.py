@@ -5,12 +5,14 @@ drawing (the 3D surface apart), the layout and saving, for one Kelly figure of n
     .venv/bin/python benchmarks/figure_run.py fig02 --repeat 3
 
 Each phase is timed as `make figures`' runs go through it (`varp.kelly.report.KellyReport.show`):
-the compiled run, the layout settled in two passes and frozen, a PNG and a PDF. Beside them, for
-comparison, what the runs no longer do: the Python model's run of the same set-up (bit for bit the
-compiled one), the third layout pass, and the inline preview (dpi 60, bbox_inches="tight") that
-`VARP_PREVIEW=0` leaves out. The kernel's start-up and the imports are timed in fresh processes; the
-rest in this one: the first figure of a run (tables read, numba's cache loaded) and each later one. The machine's load average is printed: on a shared
-machine, a load above the number of cores makes every time longer.
+the compiled run, the layout settled in two passes and frozen (`varp.io.settle_layout`), a PNG and a
+PDF. Beside them, for comparison, what the runs no longer do: the Python model's run of the same
+set-up (bit for bit the compiled one), a third layout pass, and the inline preview (dpi 60,
+bbox_inches="tight") that make figures' kernels no longer draw (their IPYTHONDIR=build/ipython has
+no figure formats). The kernel's start-up and the imports are timed in fresh processes; the rest in
+this one: the first figure of a run (tables read, numba's cache loaded) and each later one. The
+machine's load average is printed: on a shared machine, a load above the number of cores makes
+every time longer.
 """
 
 from __future__ import annotations
@@ -55,7 +57,7 @@ def phases(exp: str, folder: Path) -> dict:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from varp.io import save_figure
+    from varp.io import save_figure, settle_layout
     from varp.kelly.figures import _surface_grid, kelly_figure, surface_view
     from varp.kelly.metrics import plot_extent
     from varp.kelly.report import KellyReport, caption_parameters
@@ -88,9 +90,7 @@ def phases(exp: str, folder: Path) -> dict:
     FigureCanvasAgg(alone).draw()
     lap("  the 3D surface drawn alone (part of each draw below)")
     engine = fig.get_layout_engine()
-    engine.execute(fig)
-    engine.execute(fig)
-    fig.set_layout_engine("none")
+    settle_layout(fig)                      # what save_paper_figure does before saving
     lap("layout: two constrained passes")
     save_figure(fig, folder / f"{exp}.png")
     lap("saving the PNG")

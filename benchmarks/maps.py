@@ -32,7 +32,7 @@ from varp.studies.maps import agreement, map_rows, outcome_map
 
 ROOT = Path(__file__).resolve().parents[1]
 CACHE = ROOT / "build" / "benchmarks" / "maps"
-SKIP = ("data/maps.csv", "varp/studies/adaptive.py", "varp/studies/maps.py")
+SKIP = ("data/maps.csv", "varp/studies/adaptive.py")   # maps.py decides the outcomes: part of the key
 
 
 ADAPTIVE_ONLY = ("coarse_cells", "margin", "stated", "chosen", "why")

@@ -128,6 +128,9 @@ def test_refine_refuses_bad_settings():
         refine(4, evaluate, margin=3)
     with pytest.raises(ValueError, match=r"trace must be True or False, got 'yes'"):
         refine(4, evaluate, trace="yes")
+    for seeds in ([-1], [16], [2.5], [True]):
+        with pytest.raises(ValueError, match=r"seeds must be cell indices, whole numbers in \[0, 16\)"):
+            refine(4, evaluate, seeds=seeds)
 
 
 # --- the report's maps against brute force at 48 x 48 ------------------------------------------------

@@ -144,14 +144,12 @@ def test_same_result_in_process_in_the_pool_in_any_chunking_and_any_order():
 def test_chunks_on_threads_are_the_process_pools_chunks():
     """run_chunks runs the compiled chunks on threads of this process (they release the GIL): the
     same summaries, bit for bit, as the same chunks on the process pool."""
-    from varp.batch import map_tasks
-
     setup = kelly_setup("fig08", {"t_final": 60})
     state0, alpha, src, robot = kc._kelly_arrays(setup, grid(4), 16)
     shared = (robot, setup.h, 6000, False, RADII["arrival_radius"], RADII["collision_radius"], True, True)
     tasks = [(state0[a:a + 4], alpha[a:a + 4], src[a:a + 4]) + shared for a in range(0, 16, 4)]
-    on_threads = map_tasks(kc._kelly_chunk, tasks, workers=2, progress=False, threads=True)
-    on_processes = map_tasks(kc._kelly_chunk, tasks, workers=2, progress=False)
+    on_threads = batch.map_tasks(kc._kelly_chunk, tasks, workers=2, progress=False, threads=True)
+    on_processes = batch.map_tasks(kc._kelly_chunk, tasks, workers=2, progress=False)
     assert all(np.array_equal(a, b, equal_nan=True) for a, b in zip(on_threads, on_processes))
 
 

@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 import matplotlib.figure
+import nbformat
 import pytest
 
 from varp.io import save_figure
@@ -172,8 +173,6 @@ def test_a_second_make_figures_is_refused_while_one_runs(project_copy):
 def test_make_figures_kernels_draw_no_inline_previews(tmp_path):
     """The kernel make figures runs its notebooks in (IPYTHONDIR=build/ipython) has no figure
     formats: a figure shows as its text, and is not drawn again into the run's notebook."""
-    import nbformat
-
     subprocess.run(["make", "--no-print-directory", "build/ipython/profile_default/ipython_kernel_config.py"],
                    cwd=ROOT, check=True, capture_output=True)
     nb = nbformat.v4.new_notebook()

@@ -2,12 +2,14 @@
 orbit magnified, theta unwrapped where wrapping would fill the panel, every line of a sphere inside
 its outline, the potential's colours centred on its far field."""
 
+import io as _io
 import math
 
 import numpy as np
 import pytest
 
 from varp.figures import PIT_CMAP, POTENTIAL_CMAP, potential_scale, symbols
+from varp.io import DPI, save_paper_figure, settle_layout
 from varp.kelly.compiled import trajectory
 from varp.kelly.figures import kelly_figure
 from varp.kelly.metrics import plot_extent
@@ -81,10 +83,6 @@ def test_sphere_lines_stay_inside_the_outline_and_titles_tell_figures_apart():
 def test_a_settled_layout_is_frozen_and_draws_as_its_second_pass(tmp_path):
     """settle_layout runs the constrained layout twice and freezes it: a later save draws what an
     unfrozen figure draws after two passes, and does not move anything again."""
-    import io as _io
-
-    from varp.io import DPI, save_paper_figure, settle_layout
-
     setup = kelly_setup("fig08")
     run = trajectory(setup)
 

@@ -17,9 +17,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from varp._checks import whole_number
-from varp._checks import whole_number
 from varp.attitude.report import AttitudeReport
-from varp.fleets.report import FleetReport
+from varp.fleets.report import check_parameters as check_fleet_parameters
 from varp.kelly.report import KellyReport
 from varp.mvarp.report import SphereReport
 from varp.studies import integrators, maps
@@ -134,11 +133,7 @@ def test_notebook_06_parameters(parameter, value):
 @given(parameter=st.sampled_from(["experiment", "figures_dir", "support_draws"]), value=ANY)
 def test_notebook_08_parameters(parameter, value):
     kwargs = {"experiment": "fleet_orbit", "figures_dir": None, "support_draws": 0, parameter: value}
-
-    def build():
-        whole_number("support_draws", kwargs["support_draws"], 0)
-        return FleetReport(kwargs["experiment"], kwargs["figures_dir"])
-    accepted_or_named(build, parameter, value)
+    accepted_or_named(lambda: check_fleet_parameters(**kwargs), parameter, value)
 
 
 @FUZZ

@@ -411,7 +411,7 @@ def test_a_scan_reads_a_longer_run_of_the_same_start_bit_for_bit():
     assert with_known.equals(report.size_scan(exp, LIMITS, N_values=[20], seeds=[1, 2], workers=1))
 
 
-def test_scans_run_longest_first_and_return_in_the_order_of_the_jobs():
+def test_scans_on_threads_return_in_the_order_of_the_jobs():
     exp = dict(setups.load_experiments(REPO / "data" / "swarm_experiments.csv")["hstab_levine"], steps=10)
     jobs = [setups.experiment_job(exp, N=N, seed=s) for N in (10, 30, 20) for s in (1, 2)]
     assert report.run_scans(jobs, LIMITS, workers=2) == report.run_scans(jobs, LIMITS, workers=1)

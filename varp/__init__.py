@@ -31,6 +31,7 @@ and, shared by all of them:
     io.py          atomic, byte-stable output of figures and tables
     paths.py       where data/ and figures/ are
     _checks.py     input checks that name the parameter and the bad value
+    warm.py        the numba loops several notebooks share, compiled once before make figures runs them
 
 Equation index: where each equation of the paper that the code implements lives.
 

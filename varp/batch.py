@@ -1,7 +1,7 @@
 """Where runs go: many independent runs cut into chunks and sent to this process, a local pool of
 processes, a pool of threads, or a Dask cluster, with the results put back in input order.
 
-    map_tasks(fn, tasks, ...)     [fn(*t) for t in tasks] on this process, a process pool or Dask
+    map_tasks(fn, tasks, ...)     [fn(*t) for t in tasks] on this process, a process pool, threads or Dask
     run_chunks(chunk_fn, ...)     one batch of trajectories cut into chunks, their summaries stacked
     run_threads(fn, jobs, ...)    [fn(**job) for job in jobs] on threads (for kernels that release the GIL)
     check_vary, check_run_options, first_event, raise_non_finite
@@ -92,8 +92,8 @@ def show_progress(progress=None) -> bool:
 
 def map_tasks(fn, tasks: list, *, client=None, workers: int = 2, progress: bool | None = None,
               sizes: list | None = None, label: str = "tasks", unit: str = "task", threads: bool = False) -> list:
-    """[fn(*t) for t in tasks], run on this process (workers=1), a local process pool or a Dask
-    client, and returned in the order of `tasks` whichever finishes first.
+    """[fn(*t) for t in tasks], run on this process (workers=1), a local process pool, local threads
+    (`threads`) or a Dask client, and returned in the order of `tasks` whichever finishes first.
 
     `fn` must be a module-level function (it is pickled to the workers). `sizes` weighs each task in
     the progress bar (trajectories per chunk, say). `threads` runs the local workers as threads of
@@ -153,8 +153,8 @@ def run_chunks(chunk_fn, per_trajectory: tuple, shared: tuple, warm: tuple, *, c
     """Run chunk_fn(*slices, *shared) over chunks of the per-trajectory arrays (see `map_tasks`);
     the chunks' summaries are stacked in input order.
 
-    `warm` are the arguments of a one-step run, made here before the pool starts so that numba
-    compiles (or loads its cache) once, and the workers load the cache instead of compiling.
+    `warm` are the arguments of a one-step run, made here before the workers start so that numba
+    compiles (or loads its cache) once, before the threads (or a Dask cluster's workers) call it.
     Locally the chunks run on `workers` threads (the compiled chunks release the GIL); on a Dask
     client, on its workers.
     """

@@ -68,7 +68,7 @@ def save_paper_figure(fig, figures_dir, name: str) -> Path:
 
     A constrained layout with colour bars and insets settles on its second pass, so the layout runs
     twice and is then frozen: the PNG, the PDF and the notebook's preview show the same, settled,
-    layout, and none of them pays for a third pass (a pass costs about a second on Figs 2-14)."""
+    layout, and none of them pays for a third pass (about 0.35 s on Figs 2-14)."""
     settle_layout(fig)
     png = save_figure(fig, Path(figures_dir) / f"{name}.png")
     save_figure(fig, Path(figures_dir) / f"{name}.pdf")

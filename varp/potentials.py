@@ -216,7 +216,8 @@ def potential(sources: Sequence[Source], points) -> np.ndarray:
 def _distance(pts: np.ndarray, q) -> np.ndarray:
     """|z - q| for every point z of `pts` (shape (..., k)): `np.linalg.norm(pts - q, axis=-1)`, in
     the plane as sqrt(dx dx + dy dy), the same sum of the same squares without the (..., 2) array
-    of squares and its reduction (so the same numbers, bit for bit; tests/test_potentials.py)."""
+    of squares and its reduction (so the same numbers, bit for bit;
+    tests/test_lazy_metrics.py::test_planar_distance_is_numpys_norm_bit_for_bit)."""
     if pts.shape[-1] != 2:
         return np.linalg.norm(pts - np.asarray(q), axis=-1)
     dx = pts[..., 0] - q[0]

@@ -7,7 +7,7 @@ touched, or on a fresh clone, every kernel that uses a loop would compile it aga
 by side with the others: about 3-5 s of one core per loop and notebook. `make figures` runs this
 first instead (`build/.compiled`), one process per part, so the notebooks load the loops from the
 cache. Only the loops of more than one notebook are warmed: forward Euler's Kelly run (notebooks 03,
-05, 06, 07) and S^2 run and batch (05, 06, 07). A loop that one notebook alone uses (the Kelly batch
+05, 06, 07, 09) and S^2 run and batch (05, 06, 07). A loop that one notebook alone uses (the Kelly batch
 of the maps, RK4 and the Heun step of notebook 05, the swarm's and the fleets' loops) is compiled by
 that notebook, as fast as here, and warming it would only keep the other notebooks waiting.
 

@@ -26,6 +26,13 @@ FLEET_CLAIMS = DATA / "fleet_claims.csv"
 SPHERE_FLEET_CLAIMS = DATA / "sphere_fleet_claims.csv"
 
 
+def check_parameters(experiment, figures_dir, support_draws) -> tuple:
+    """Notebook 08's parameters, checked before any run: (its FleetReport, support_draws as a whole
+    number >= 0); a ValueError naming the first bad one."""
+    support_draws = whole_number("support_draws", support_draws, 0)
+    return FleetReport(experiment, figures_dir), support_draws
+
+
 def show_sphere_fleet(experiment: str = "sphere_fleet", figures_dir=None):
     """Run, draw and judge the S^2 fleet (data/sphere_fleet_experiments.csv, data/sphere_fleet_claims.csv)."""
     setup = sphere_fleet_setup(experiment)

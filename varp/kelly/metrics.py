@@ -205,7 +205,7 @@ def wanted(names, known: tuple):
     names = set(names)
     unknown = sorted(names.difference(known))
     if unknown:
-        raise ValueError(f"unknown metrics {unknown}; known: {', '.join(known)}")
+        raise ValueError(f"names: unknown metrics {unknown}; known: {', '.join(known)}")
     return names, lambda *some: not names.isdisjoint(some)
 
 

@@ -130,7 +130,7 @@ def refine(n: int, evaluate, numeric=(), coarse: int = 8, margin: int = 0, seeds
                 values[c][rows, cols] = table[c].to_numpy(dtype=float)
 
     seeded = np.zeros(n * n, dtype=bool)
-    seeded[np.asarray(seeds, dtype=int)] = True
+    seeded[_cells("seeds", seeds, n * n)] = True
     ys = xs = lattice(n, coarse)
     run([(i, j) for i in ys for j in xs] + [divmod(int(k), n) for k in np.flatnonzero(seeded)])
     active = {(a, b) for a in range(len(ys) - 1) for b in range(len(xs) - 1)}
@@ -251,3 +251,12 @@ def _fill(labels, known, values, i0, i1, j0, j1) -> None:
                  + t * (1 - u) * v[i1, j0] + t * u * v[i1, j1])
         v[block][unknown] = guess[unknown]
     known[block] = True
+
+
+def _cells(name: str, cells, size: int) -> np.ndarray:
+    """Row-major cell indices, checked: whole numbers in [0, size), else a ValueError naming them."""
+    out = np.asarray(list(cells), dtype=object)
+    bad = [c for c in out if isinstance(c, bool) or not isinstance(c, (int, np.integer)) or not 0 <= c < size]
+    if bad:
+        raise ValueError(f"{name} must be cell indices, whole numbers in [0, {size}), got {bad[:3]!r}")
+    return out.astype(int)
