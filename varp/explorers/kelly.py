@@ -62,11 +62,9 @@ class KellyExplorer(P.Explorer):
         self.experiment, self.fixed = experiment, dict(fixed)
         self.rows = kelly_rows()                 # read once: a redraw only builds a set-up
         base = self.setup(self.fixed)            # checks the row and the fixed values now
-        Cr, lr, Cr0, lr0 = P.repulsion(base)
-        self.columns = {"alpha": "alpha", "Ca": "Ca_T", "la": "la_T", "Cr": Cr, "lr": lr,
-                        "start_x": "start_x", "start_y": "start_y"}
-        self.defaults = {"alpha": base.alpha, "Ca": base.target.Ca, "la": base.target.la, "Cr": Cr0,
-                         "lr": lr0, "start_x": base.start[0], "start_y": base.start[1]}
+        columns, defaults = P.source_sliders(base)
+        self.columns = {**columns, "start_x": "start_x", "start_y": "start_y"}
+        self.defaults = {**defaults, "start_x": base.start[0], "start_y": base.start[1]}
 
     def setup(self, overrides: dict):
         return kelly_setup(self.experiment, overrides, rows=self.rows)

@@ -120,12 +120,17 @@ class Explorer:
         display(fig)
 
 
-def repulsion(setup) -> tuple:
-    """The columns the C_r and ℓ_r sliders replace, and their first values: the obstacles' when the
-    row has obstacles (the largest of several different ones, as in Fig 6), else the target's own."""
+def source_sliders(setup) -> tuple[dict, dict]:
+    """The sliders α, C_a, ℓ_a, C_r, ℓ_r that every explorer has: ({slider: table column}, {slider:
+    first value}). C_r and ℓ_r replace the obstacles' repulsion when the row has obstacles (the
+    largest of several different ones, as in Fig 6), else the target's own."""
     if setup.obstacles:
-        return "Cr_O", "lr_O", max(o.Cr for o in setup.obstacles), max(o.lr for o in setup.obstacles)
-    return "Cr_T", "lr_T", setup.target.Cr, setup.target.lr
+        Cr, lr = "Cr_O", "lr_O"
+        Cr0, lr0 = max(o.Cr for o in setup.obstacles), max(o.lr for o in setup.obstacles)
+    else:
+        Cr, lr, Cr0, lr0 = "Cr_T", "lr_T", setup.target.Cr, setup.target.lr
+    columns = {"alpha": "alpha", "Ca": "Ca_T", "la": "la_T", "Cr": Cr, "lr": lr}
+    return columns, {"alpha": setup.alpha, "Ca": setup.target.Ca, "la": setup.target.la, "Cr": Cr0, "lr": lr0}
 
 
 def interactive() -> bool:

@@ -61,11 +61,9 @@ class SphereExplorer(P.Explorer):
         self.panel, self.fixed = panel, dict(fixed)
         self.rows = sphere_rows()               # read once: a redraw only builds a set-up
         base = self.setup(self.fixed)           # checks the row and the fixed values now
-        Cr, lr, Cr0, lr0 = P.repulsion(base)
-        self.columns = {"alpha": "alpha", "Ca": "Ca_T", "la": "la_T", "Cr": Cr, "lr": lr,
-                        "start_lat": "x0_lat", "start_lon": "x0_lon"}
-        self.defaults = {"alpha": base.alpha, "Ca": base.target.Ca, "la": base.target.la, "Cr": Cr0,
-                         "lr": lr0, "start_lat": base.row["x0_lat"], "start_lon": base.row["x0_lon"]}
+        columns, defaults = P.source_sliders(base)
+        self.columns = {**columns, "start_lat": "x0_lat", "start_lon": "x0_lon"}
+        self.defaults = {**defaults, "start_lat": base.row["x0_lat"], "start_lon": base.row["x0_lon"]}
 
     def setup(self, overrides: dict):
         return sphere_setup(self.panel, overrides, rows=self.rows)
