@@ -21,11 +21,10 @@ def main(site=ROOT / "build" / "html", out=ROOT / "build" / "gallery.png") -> No
     out.parent.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     with serve(site) as base, chromium() as context:
-        page, problems = open_page(context, base + "gallery.html", base)
-        page.screenshot(path=str(out), full_page=True)
-        page.screenshot(path=str(out.with_name(out.stem + "_top.png")), full_page=False)
-        size = page.evaluate("() => [document.documentElement.scrollWidth, document.documentElement.scrollHeight]")
-        page.close()
+        with open_page(context, base + "gallery.html", base) as (page, problems):
+            page.screenshot(path=str(out), full_page=True)
+            page.screenshot(path=str(out.with_name(out.stem + "_top.png")), full_page=False)
+            size = page.evaluate("() => [document.documentElement.scrollWidth, document.documentElement.scrollHeight]")
     print(f"{out}: {size[0]} x {size[1]} px page, in {time.perf_counter() - start:.1f} s"
           + (f"; problems: {problems}" if problems else ""))
 

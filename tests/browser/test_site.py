@@ -63,8 +63,7 @@ def test_the_site_has_every_page_the_edition_promises():
 @pytest.mark.parametrize("name", PAGES)
 def test_page_opens_cleanly_with_images_and_local_links(site, name):
     context, base = site
-    page, problems = open_page(context, urljoin(base, name), base)
-    try:
+    with open_page(context, urljoin(base, name), base) as (page, problems):
         broken = [src for src, complete, width in page.evaluate(IMAGES) if not (complete and width > 0)]
         assert not broken, f"{name}: images that do not decode: {broken}"
         bad = []
@@ -80,14 +79,11 @@ def test_page_opens_cleanly_with_images_and_local_links(site, name):
                 bad.append(f"<{tag}> {written}: no id {fragment!r} in {target.relative_to(SITE)}")
         assert not bad, f"{name}: broken local links:\n" + "\n".join(bad)
         assert not problems, f"{name}:\n" + "\n".join(problems)
-    finally:
-        page.close()
 
 
 def test_gallery_shows_every_figure_with_typeset_captions_and_verdicts(site):
     context, base = site
-    page, problems = open_page(context, urljoin(base, "gallery.html"), base)
-    try:
+    with open_page(context, urljoin(base, "gallery.html"), base) as (page, problems):
         assert page.locator(".gallery-item").count() == 19
         assert page.locator(".gallery-item img").count() == 19
         assert page.locator(".verdict-summary").count() == 19
@@ -96,14 +92,11 @@ def test_gallery_shows_every_figure_with_typeset_captions_and_verdicts(site):
         captions = page.locator(".gallery-text").all_inner_texts()
         assert not [c for c in captions if "\\(" in c or "$" in c]
         assert not problems
-    finally:
-        page.close()
 
 
 def test_claims_filter_keeps_matching_rows_and_headers_sort(site):
     context, base = site
-    page, problems = open_page(context, urljoin(base, "claims.html"), base)
-    try:
+    with open_page(context, urljoin(base, "claims.html"), base) as (page, problems):
         total = page.locator("#claims tbody tr").count()
         assert total > 100 and len(page.evaluate(VISIBLE_ROWS)) == total
         page.fill("#claims-filter", "fails")
@@ -122,5 +115,3 @@ def test_claims_filter_keeps_matching_rows_and_headers_sort(site):
         page.click("#claims thead th:nth-child(3)")
         assert page.evaluate(FIRST_CELLS, 2) == after[::-1] or page.evaluate(FIRST_CELLS, 2) != after
         assert not problems
-    finally:
-        page.close()

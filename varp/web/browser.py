@@ -82,10 +82,11 @@ def chromium(executable=CHROMIUM, width: int = 1400, height: int = 900):
             browser.close()
 
 
+@contextmanager
 def open_page(context, url: str, base: str | None = None):
-    """Open `url` in a new page of `context`; wait for load, maths and images.
+    """Open `url` in a new page of `context`; wait for load, maths and images; close it on leaving.
 
-    Returns (page, problems): a list, filled as the page runs, of console errors, uncaught page
+    Yields (page, problems): a list, filled as the page runs, of console errors, uncaught page
     errors and requests to anywhere but `base` (the local server; data: and blob: URLs are local).
     """
     page = context.new_page()
@@ -98,10 +99,13 @@ def open_page(context, url: str, base: str | None = None):
                 else problems.append(f"remote request: {req.url}"))
     page.on("requestfailed", lambda req: problems.append(f"failed request: {req.url}"))
     page.on("response", lambda res: problems.append(f"HTTP {res.status}: {res.url}") if res.status >= 400 else None)
-    page.goto(url, wait_until="load")
-    page.evaluate(WAIT_FOR_MATHS)
-    page.evaluate(DECODE_IMAGES)
-    return page, problems
+    try:
+        page.goto(url, wait_until="load")
+        page.evaluate(WAIT_FOR_MATHS)
+        page.evaluate(DECODE_IMAGES)
+        yield page, problems
+    finally:
+        page.close()
 
 
 def html_pages(root) -> list[str]:
