@@ -109,7 +109,7 @@ def map_tasks(fn, tasks: list, *, client=None, workers: int = 2, progress: bool 
     results = [None] * len(tasks)
     bar = tqdm(total=sum(sizes), desc=label, unit=unit, disable=not show_progress(progress),
                file=sys.stderr, dynamic_ncols=True, mininterval=0.5)
-    futures = None
+    futures = threads_pool = None
     try:
         if client is not None:
             from distributed import as_completed as dask_completed
@@ -125,7 +125,10 @@ def map_tasks(fn, tasks: list, *, client=None, workers: int = 2, progress: bool 
                 results[k] = fn(*t)
                 bar.update(sizes[k])
         else:
-            pool = ThreadPoolExecutor(max_workers=workers) if threads else _pool(workers)
+            if threads:
+                pool = threads_pool = ThreadPoolExecutor(max_workers=workers)   # this sweep's own
+            else:
+                pool = _pool(workers)                                           # kept for the next
             futures = {pool.submit(fn, *t): k for k, t in enumerate(tasks)}
             for fut in as_completed(futures):
                 k = futures[fut]
@@ -143,8 +146,8 @@ def map_tasks(fn, tasks: list, *, client=None, workers: int = 2, progress: bool 
         raise
     finally:
         bar.close()
-        if threads and isinstance(futures, dict):
-            pool.shutdown(wait=True, cancel_futures=True)
+        if threads_pool is not None:
+            threads_pool.shutdown(wait=True, cancel_futures=True)
     return results
 
 

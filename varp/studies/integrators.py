@@ -269,10 +269,6 @@ def _check_variants(model: str, variants) -> list:
     return checked
 
 
-def _call(fn, args: tuple):
-    return fn(*args)
-
-
 def metrics_across(model: str, variants: list, experiments: list | None = None, *, compiled: bool = True,
                    client=None, workers: int = 2, progress: bool | None = None) -> dict:
     """{variant label: {experiment: metrics}} for each (method, h) variant and experiment.
@@ -281,10 +277,10 @@ def metrics_across(model: str, variants: list, experiments: list | None = None, 
     `varp.mvarp.compiled` when `compiled` (same scheme as `varp.mvarp.simulate`, equal to rounding, a hundred
     times faster at h = 0.001), else `varp.mvarp.simulate` itself, as notebook 04 does. One task per
     (experiment, variant), longest first, runs on `workers` threads of this process
-    (`varp.batch.run_threads`: the compiled loops release the GIL), or with a Dask `client` through
-    `varp.batch.map_tasks`. Not a local process pool: each of its workers spends some 3 s of CPU
-    importing numpy, pandas, scipy and numba, more than notebook 05's runs of a cell take in all
-    (about 5 s for the Kelly variants). `progress` shows a bar where runs go one at a time or to Dask.
+    (`varp.batch.map_tasks(..., threads=True)`: the compiled loops release the GIL), or on a Dask
+    `client`. Not a local process pool: each of its workers spends some 3 s of CPU importing numpy,
+    pandas, scipy and numba, more than notebook 05's runs of a cell take in all (about 5 s for the
+    Kelly variants).
     """
     checked = _check_variants(model, variants)
     rows = kelly_rows() if model == "kelly" else sphere_rows()
@@ -299,11 +295,8 @@ def metrics_across(model: str, variants: list, experiments: list | None = None, 
     order = sorted(range(len(tasks)), key=lambda k: -cost[k])   # longest first: the pool balances
     extra = () if model == "kelly" else (bool(compiled),)
     ordered = [tasks[k] + extra for k in order]
-    if client is None and positive_int("workers", workers) > 1:
-        done = batch.run_threads(_call, [dict(fn=fn, args=t) for t in ordered], workers=workers)
-    else:
-        done = batch.map_tasks(fn, ordered, client=client, workers=workers, progress=progress,
-                               label=f"{model} runs", unit="run")
+    done = batch.map_tasks(fn, ordered, client=client, workers=workers, progress=progress,
+                           label=f"{model} runs", unit="run", threads=True)
     results = [None] * len(tasks)
     for k, r in zip(order, done):
         results[k] = r
