@@ -139,7 +139,7 @@ $(BATCH_CONFIG): Makefile
 COMPILED := build/.compiled
 $(COMPILED): $(shell find varp -name '*.py') | $(STAMP)
 	@mkdir -p $(@D)
-	@$(PY) -m varp warm kelly & pid=$$!; rc=0; $(PY) -m varp warm sphere || rc=$$?; \
+	@$(PY) -m varp.warm kelly & pid=$$!; rc=0; $(PY) -m varp.warm sphere || rc=$$?; \
 	  wait $$pid || rc=$$?; exit $$rc
 	@touch $@
 # What every notebook run of make figures needs first (order-only: none of them makes a figure stale).

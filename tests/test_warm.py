@@ -1,4 +1,4 @@
-"""`python -m varp warm` compiles the numba loops before the notebooks run (varp/warm.py)."""
+"""`python -m varp.warm` compiles the numba loops before the notebooks run (varp/warm.py)."""
 
 import subprocess
 import sys
@@ -30,7 +30,7 @@ def test_a_warmed_cache_is_what_a_later_process_loads(tmp_path, part):
     """After `warm PART` into an empty cache, a new process that runs what the notebooks run finds
     the part's loops there: numba reports no cache miss for them."""
     env = {"NUMBA_CACHE_DIR": str(tmp_path), "PATH": "/usr/bin:/bin"}
-    subprocess.run([sys.executable, "-m", "varp", "warm", part], check=True, env=env, timeout=300)
+    subprocess.run([sys.executable, "-m", "varp.warm", part], check=True, env=env, timeout=300)
     assert any(tmp_path.rglob("*.nbi")), "warm wrote no cache index"
     code, loops = LATER[part]
     script = ("from dataclasses import replace\nimport numpy as np\n" + code

@@ -1,9 +1,8 @@
-"""Command line of the build: `python -m varp split TABLE OUT_DIR`, `python -m varp ids TABLE` and
-`python -m varp warm [PART ...]`.
+"""Command line of the build: `python -m varp split TABLE OUT_DIR` and `python -m varp ids TABLE`.
 
 `split` writes one JSON file per row of an experiment table into OUT_DIR, rewriting only the rows
-that changed, so `make figures` reruns only their figures; `ids` prints the table's row ids; `warm`
-compiles the numba loops of the parts named (`varp.warm`) so that the notebooks load them.
+that changed, so `make figures` reruns only their figures; `ids` prints the table's row ids. (The numba
+warm-up is `python -m varp.warm`, apart, so that a split does not import numba.)
 """
 
 from __future__ import annotations
@@ -14,16 +13,12 @@ from pathlib import Path
 from .kelly.setups import KELLY_DESCRIPTIVE, KELLY_SCHEMA
 from .mvarp.setups import SPHERE_SCHEMA
 from .tables import read_table, split_rows
-from .warm import warm
 
 TABLES = {"kelly_experiments.csv": (KELLY_SCHEMA, KELLY_DESCRIPTIVE, "experiment"),
           "sphere_experiments.csv": (SPHERE_SCHEMA, (), "panel")}
 
 
 def main(argv) -> None:
-    if argv[:1] == ["warm"]:
-        warm(argv[1:])
-        return
     if len(argv) >= 2 and argv[0] in ("split", "ids"):
         table = Path(argv[1])
         if table.name not in TABLES:

@@ -1,5 +1,5 @@
-"""Compile the numba loops that several notebooks share, once, before they run: `python -m varp
-warm [PART ...]`.
+"""Compile the numba loops that several notebooks share, once, before they run: `python -m
+varp.warm [PART ...]`.
 
 The compiled loops (`varp.kelly.compiled`, `varp.mvarp.compiled`, `varp.manifolds.compiled`) keep
 their machine code in numba's on-disk cache, keyed by the source file's time stamp. After a source is
@@ -20,6 +20,7 @@ arrays): what is compiled is what they run, and nothing is simulated at length.
 
 from __future__ import annotations
 
+import sys
 from dataclasses import replace
 
 import numpy as np
@@ -54,3 +55,7 @@ def warm(parts=None) -> None:
         raise ValueError(f"parts must be among {sorted(PARTS)}, got {unknown}")
     for name in names:
         PARTS[name]()
+
+
+if __name__ == "__main__":
+    warm(sys.argv[1:])
