@@ -356,6 +356,10 @@ class ClaimsReport:
     def compute_metrics(self, run, setup) -> dict:
         raise NotImplementedError
 
+    def simulate(self, setup):
+        """One run of a set-up: its own `simulate()` (the model) unless a subclass has a faster twin."""
+        return setup.simulate()
+
     # -- shared ----------------------------------------------------------------------------------
     def select(self, selected: list) -> None:
         """Fix the selected experiments and build (and so check) their set-ups now, before any run."""
@@ -373,7 +377,7 @@ class ClaimsReport:
 
     def run(self, exp: str) -> pd.DataFrame:
         if exp not in self._runs:
-            self._runs[exp] = self.setup(exp).simulate()
+            self._runs[exp] = self.simulate(self.setup(exp))
         return self._runs[exp]
 
     def metrics(self, exp: str) -> dict:

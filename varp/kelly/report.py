@@ -72,13 +72,11 @@ class KellyReport(ClaimsReport):
     def compute_metrics(self, run, setup):
         return metrics(run, setup, self.settings)
 
-    def run(self, exp: str) -> pd.DataFrame:
-        """The run of `exp` by the compiled loop (`varp.kelly.compiled.trajectory`): the table of
+    def simulate(self, setup) -> pd.DataFrame:
+        """A run by the compiled loop (`varp.kelly.compiled.trajectory`): the table of
         `varp.kelly.model.simulate` bit for bit (tests/test_compiled.py), a few milliseconds instead
         of a second of Python per run of 40,000 steps."""
-        if exp not in self._runs:
-            self._runs[exp] = trajectory(self.setup(exp))
-        return self._runs[exp]
+        return trajectory(setup)
 
     def parameters(self):
         return self.parameter_table(["figure", "label", "alpha", "Ca_T", "la_T", "Cr_T", "Cr_O",
