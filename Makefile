@@ -159,6 +159,9 @@ $(KELLY_IDS:%=build/params/kelly/%.json): build/params/kelly/.split ;
 #
 # $(call run_batch,NAME,NOTEBOOK,IDS,SOURCES[,EXTRA]), with the target-specific PARAMS (the files of
 # an id's rows, % standing for the id).
+# $(call seconds_since,START): the seconds since START (a `date +%s.%N`), for a batch's `<==` line.
+seconds_since = $$(date +%s.%N | awk -v s=$(1) '{printf "%.1f", $$1 - s}')
+
 define run_batch
 	@stale=$$(for id in $(3); do f=figures/$$id.png; \
 	  if [[ ! -e $$f || ! -e figures/$$id.pdf || -n $$(find $(subst %,$$id,$(PARAMS)) $(2) $(4) -newer $$f -print -quit 2>/dev/null) ]]; \
@@ -172,7 +175,7 @@ define run_batch
 	for id in $$stale; do mv -f build/staging/$(1)/$$id.pdf figures/$$id.pdf; \
 	  mv -f build/staging/$(1)/$$id.png figures/$$id.png; done; \
 	rm -rf build/staging/$(1); \
-	echo "<== $(1): $$(wc -w <<< "$$stale") figures in $$(date +%s.%N | awk -v s=$$start '{printf "%.1f", $$1 - s}') s"
+	echo "<== $(1): $$(wc -w <<< "$$stale") figures in $(call seconds_since,$$start) s"
 endef
 
 KELLY_BATCH_1 := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {if (n++ % 2 == 0) print $$1}' data/kelly_experiments.csv)
@@ -217,7 +220,7 @@ define run_group
 	@mv -f $(3:figures/%=build/staging/$(1)/%) figures/
 	@$(if $(5),mv -f $(5:data/%=build/staging/$(1)/%) data/)
 	@rm -rf build/staging/$(1)
-	@echo "<== $(1): $(words $(3) $(5)) files in $$(date +%s.%N | awk -v s=$$(cat build/.started.$(1)) '{printf "%.1f", $$1 - s}') s"; \
+	@echo "<== $(1): $(words $(3) $(5)) files in $(call seconds_since,$$(cat build/.started.$(1))) s"; \
 	  rm -f build/.started.$(1)
 endef
 
