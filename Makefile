@@ -2,7 +2,9 @@
 #
 #   make setup      build .venv from environment.txt (once; a stamp makes a second run a no-op)
 #   make figures    regenerate every figure through papermill (incremental, on every core)
-#   make test       unit tests and doctests of varp, then nbval over the notebooks
+#   make test       the quick suite: unit tests and doctests of varp, then nbval over the notebooks
+#   make check      everything CI runs: make test, the slow tests (builds, interrupts, full fuzzing),
+#                   make figures byte for byte against the committed files, and make test-html
 #   make html       the web edition: a static site of the notebooks, the gallery of Figures 2-20, the
 #                   claims and the tables, in build/html (sources laid out in build/site-src)
 #   make test-html  build the web edition, then open every page in headless Chromium (tests/browser)
@@ -32,16 +34,34 @@ export NPY_DISABLE_CPU_FEATURES := X86_V4 AVX512_ICL AVX512_SPR
 # Notebooks run by make (figures, tests) show no progress bars.
 export VARP_BATCH := 1
 
-.PHONY: all setup figures all-figures test html test-html notebooks lab clean distclean
+.PHONY: all setup figures all-figures batches test check html test-html notebooks lab clean distclean
 all: figures
 
 # ---------------------------------------------------------------- environment
+# uv builds .venv from the pins in about half a minute (pip takes two): pip installs uv (itself pinned)
+# into a bootstrap venv, and varp/uv_install.py hands uv the package index settings pip has here
+# (uv does not read pip's), then `uv pip sync` makes .venv hold exactly environment.txt's pins, each
+# module compiled to bytecode (this machine sets PYTHONDONTWRITEBYTECODE, and a venv without .pyc
+# files imports the stack twice as slowly). Where uv cannot be had, pip builds it, as before.
+UV_VERSION := 0.13.15
+BOOTSTRAP := build/bootstrap
 setup: $(STAMP)
 $(STAMP): environment.txt
 	@echo "==> building $(VENV) from environment.txt"
-	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -r environment.txt 2>&1 \
-	  | { grep -v "^WARNING: Location" || true; }
+	@start=$$(date +%s.%N); \
+	if { test -x $(BOOTSTRAP)/bin/uv || { $(PYTHON) -m venv $(BOOTSTRAP) \
+	       && $(BOOTSTRAP)/bin/python -m pip install --quiet --disable-pip-version-check uv==$(UV_VERSION); }; } \
+	     && UV_PYTHON_DOWNLOADS=never $(BOOTSTRAP)/bin/uv venv --quiet --allow-existing --python $(PYTHON) $(VENV) \
+	     && VIRTUAL_ENV=$(CURDIR)/$(VENV) UV_PYTHON_DOWNLOADS=never $(BOOTSTRAP)/bin/python -I varp/uv_install.py \
+	          $(BOOTSTRAP)/bin/uv pip sync --quiet --compile-bytecode environment.txt; then \
+	  echo "    $(VENV) built by uv $(UV_VERSION) in $(call seconds_since,$$start) s"; \
+	else \
+	  echo "make setup: uv could not be had or failed (above); building $(VENV) with pip instead (about two minutes)" >&2; \
+	  test -x $(PY) || $(PYTHON) -m venv $(VENV); \
+	  $(PY) -m ensurepip --upgrade >/dev/null 2>&1 || true; \
+	  $(PY) -m pip install --quiet --disable-pip-version-check -r environment.txt 2>&1 | { grep -v "^WARNING: Location" || true; }; \
+	  $(PY) -m compileall -q -j 0 $(VENV)/lib > /dev/null || true; \
+	fi
 	@# Makes `import varp` work in the venv (kernels, papermill, pytest) without packaging it; not
 	@# from a copy of the project that borrows another's venv through a symlink (tests/test_build.py).
 	@test -L $(VENV) || echo "$(CURDIR)" > "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/varp-report.pth"
@@ -121,6 +141,26 @@ figures: | $(STAMP)
 	  if [[ $$rc == 75 ]]; then echo "make figures: another make figures is running in this tree" \
 	    "(it holds $(FIGURES_LOCK)); wait for it to finish" >&2; fi; exit $$rc
 all-figures: $(FIGURES)
+
+# Every batch writes figures/ and data/ only by its final moves (from build/staging), each a rename of
+# a whole file, so make must never delete one: without this, an interrupted or failed grouped recipe
+# (&:) has GNU make delete the committed files of its group (.DELETE_ON_ERROR, make 4.3), tables in
+# data/ included.
+.PRECIOUS: $(FIGURES) $(SUPPORT_DATA)
+
+# `make batches`: one line per batch of make figures, its name, its notebook and the files it makes
+# (tests/test_build.py interrupts each one; each batch's recipe is below).
+batches:
+	@echo "kelly_1 $(KELLY_NB) $(call paper_figs,$(KELLY_BATCH_1))"
+	@echo "kelly_2 $(KELLY_NB) $(call paper_figs,$(KELLY_BATCH_2))"
+	@echo "sphere_1 $(SPHERE_NB) $(call paper_figs,$(SPHERE_BATCH_1))"
+	@echo "sphere_2 $(SPHERE_NB) $(call paper_figs,$(SPHERE_BATCH_2))"
+	@echo "swarm $(SWARM_NB) $(SWARM_FIGS)"
+	@echo "numerics $(NUMERICS_NB) $(NUMERICS_FIGS)"
+	@echo "support $(SUPPORT_NB) $(SUPPORT_FIGS) $(SUPPORT_DATA)"
+	@echo "fleets $(FLEET_NB) $(FLEET_FIGS)"
+	@echo "lie $(LIE_NB) $(LIE_FIGS)"
+	@echo "maps $(MAPS_NB) $(MAPS_FIGS)"
 
 # make figures' notebook runs draw no inline copies of their figures: a kernel configured with no
 # figure formats shows a figure as its one-line text, instead of drawing it once more (twice, with
@@ -247,11 +287,37 @@ $(MAPS_FIGS) &: $(MAPS_NB) $(MAPS_SRC) | $(RUNNER)
 	$(call run_group,maps,$(MAPS_NB),$(MAPS_FIGS),-p full_size True -p compare_brute_force False)
 
 # ---------------------------------------------------------------- tests
-# On every core (`make test JOBS=1` for one): a test module, or a notebook with its kernel, stays on
-# one worker (--dist loadscope), so a notebook's cells run in order in one kernel.
-test: $(STAMP)
-	$(PY) -m pytest -p no:cacheprovider -q -n $(JOBS) --dist loadscope tests --ignore=tests/browser \
-	  --doctest-modules varp --nbval --nbval-current-env --nbval-cell-timeout=900 notebooks
+# `make test`, the contributors' suite: the unit tests and doctests of varp, and nbval re-executing
+# every notebook against its stored text outputs, on every core (`make test JOBS=1` for one): a test
+# module, or a notebook with its kernel, stays on one worker (--dist loadscope), so a notebook's
+# cells run in order in one kernel. nbval's kernels draw no inline previews (make figures' kernel,
+# IPYTHONDIR=build/ipython) and notebooks/conftest.py gives each notebook figures_dir = None, as
+# papermill would: no figure is drawn or written that no test reads, and every text output is
+# compared. Tests marked `slow` are left to `make check`. PYTEST_ARGS adds options
+# (`make test PYTEST_ARGS=--durations=30`).
+PYTEST := $(PY) -m pytest -p no:cacheprovider -q
+PYTEST_ARGS ?=
+test: $(STAMP) $(BATCH_CONFIG)
+	$(BATCH_KERNEL) $(PYTEST) -n $(JOBS) --dist loadscope -m "not slow" tests --ignore=tests/browser \
+	  --doctest-modules varp --nbval --nbval-current-env --nbval-cell-timeout=900 notebooks $(PYTEST_ARGS)
+
+# `make check`, everything CI runs (.ci/run): `make test`; the slow tests (make in copies of the
+# project: interrupts of every batch, failures, concurrent builds) and the fuzzing at full size
+# (VARP_FUZZ_EXAMPLES examples per parameter); `make figures`, whose figures and tables must be the
+# committed ones byte for byte; then the web edition in headless Chromium (needs Debian's chromium).
+FUZZ_EXAMPLES ?= 60
+check: $(STAMP)
+	@$(MAKE) --no-print-directory test
+	$(BATCH_KERNEL) VARP_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PYTEST) -n $(JOBS) --dist loadscope \
+	  tests/test_fuzz.py $(PYTEST_ARGS)
+	$(BATCH_KERNEL) $(PYTEST) -n $(JOBS) -m slow tests --ignore=tests/browser $(PYTEST_ARGS)
+	@$(MAKE) --no-print-directory figures
+	@if git rev-parse --is-inside-work-tree > /dev/null 2>&1; then \
+	  changed=$$(git status --porcelain figures/ data/); \
+	  if [[ -n $$changed ]]; then echo "make check: make figures changed files of figures/ or data/ (the" \
+	    "committed figures are not what the code makes, or are not committed yet):" >&2; echo "$$changed" >&2; exit 1; fi; \
+	  echo "make check: figures/ and data/ are byte-identical to what make figures makes"; fi
+	@$(MAKE) --no-print-directory test-html
 
 # ---------------------------------------------------------------- the web edition
 # The committed notebooks as they are (nothing is executed), with pages generated from data/ and

@@ -157,6 +157,10 @@ def adaptive_and_brute(name):
     return _RUNS[name]
 
 
+# Running each map twice at 48 x 48 takes half a minute: these two run in `make check`. In `make test`
+# the rule is held by the synthetic grids above and by notebook 06, which compares its 24 x 24 maps
+# with brute force cell by cell in output that nbval checks.
+@pytest.mark.slow
 @pytest.mark.parametrize("name", [getattr(p, "values", (p,))[0] for p in MAPS])
 def test_adaptive_maps_run_cells_as_brute_force_does_at_a_fraction_of_its_work(name):
     m, brute = adaptive_and_brute(name)
@@ -167,6 +171,7 @@ def test_adaptive_maps_run_cells_as_brute_force_does_at_a_fraction_of_its_work(n
     assert (m.labels[m.computed] == brute.labels[m.computed]).all()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", MAPS)
 def test_adaptive_maps_agree_with_brute_force_on_48_by_48(name):
     m, brute = adaptive_and_brute(name)

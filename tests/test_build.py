@@ -1,6 +1,7 @@
 """Nothing half-written: figures are written atomically, and an interrupted or failed `make figures`
 leaves the committed figure as it was; the next run completes and gives the same bytes."""
 
+import hashlib
 import os
 import shutil
 import signal
@@ -62,27 +63,32 @@ def test_every_paper_figure_has_its_vector_copy():
 
 @pytest.fixture
 def project_copy(tmp_path):
-    """A copy of the project (sharing its .venv) where `make figures` may be broken at will."""
+    """A copy of the project (sharing its .venv) where `make figures` may be broken at will.
+
+    Files keep their times (copy2), numba's caches (varp/**/__pycache__) come along, so the copy
+    loads the compiled loops instead of compiling them again, and the venv's stamp stays valid. The
+    figures are then dated after everything, so that a test's own change makes stale exactly the
+    figures it means to (a batch reruns only its stale figures)."""
     dst = tmp_path / "project"
     dst.mkdir()
     for name in ("Makefile", "environment.txt"):
-        shutil.copy2(ROOT / name, dst / name)  # copy2 keeps mtimes: the venv stamp stays valid
+        shutil.copy2(ROOT / name, dst / name)
     for name in ("varp", "data", "notebooks", "figures"):
-        shutil.copytree(ROOT / name, dst / name, copy_function=shutil.copy2,
-                        ignore=shutil.ignore_patterns("__pycache__"))
+        shutil.copytree(ROOT / name, dst / name, copy_function=shutil.copy2)
     (dst / ".venv").symlink_to(ROOT / ".venv")
     env = dict(os.environ, PYTHONPATH=str(dst))  # the copy's varp, not the original's
-    # Split the tables, then date the figures after everything, so that a test's own change makes
-    # stale exactly the figures it means to (a batch reruns only its stale figures).
     subprocess.run(["make", "--no-print-directory", "build/params/kelly/.split", "build/params/sphere/.split"],
                    cwd=dst, env=env, check=True, capture_output=True)
-    past = time.time() - 100
-    for path in dst.rglob("*"):
-        if path.is_file() and not path.is_symlink() and ".venv" not in path.parts:
-            os.utime(path, (past, past))
-    for fig in (dst / "figures").iterdir():
-        os.utime(fig, (past + 50, past + 50))
+    now = time.time()   # after every copied file's time and the split's
+    for made in [*(dst / "figures").iterdir(), dst / "data" / "claim_support.csv", dst / "data" / "claim_robustness.csv"]:
+        os.utime(made, (now, now))   # what make figures makes, support's tables included
     return dst, env
+
+
+def _snapshot(dst) -> dict:
+    """Every file of figures/ and data/, by name, with its bytes' hash."""
+    return {str(p.relative_to(dst)): hashlib.sha256(p.read_bytes()).hexdigest()
+            for folder in ("figures", "data") for p in sorted((dst / folder).iterdir())}
 
 
 def _default_signals():
@@ -110,6 +116,7 @@ def _slow_fig02(dst) -> str:
     return text
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL], ids=["ctrl-c", "kill-9"])
 def test_interrupted_figure_run_leaves_the_figure_whole(project_copy, sig):
     dst, env = project_copy
@@ -137,6 +144,7 @@ def test_interrupted_figure_run_leaves_the_figure_whole(project_copy, sig):
     assert fig.read_bytes() == original
 
 
+@pytest.mark.slow
 def test_failed_figure_run_names_the_experiment_and_keeps_the_figure(project_copy):
     dst, env = project_copy
     table = dst / "data" / "kelly_experiments.csv"
@@ -152,6 +160,7 @@ def test_failed_figure_run_names_the_experiment_and_keeps_the_figure(project_cop
     assert fig.read_bytes() == original
 
 
+@pytest.mark.slow
 def test_a_second_make_figures_is_refused_while_one_runs(project_copy):
     dst, env = project_copy
     lock = dst / "build" / ".figures.lock"
@@ -170,6 +179,7 @@ def test_a_second_make_figures_is_refused_while_one_runs(project_copy):
         holder.wait()
 
 
+@pytest.mark.slow
 def test_make_figures_kernels_draw_no_inline_previews(tmp_path):
     """The kernel make figures runs its notebooks in (IPYTHONDIR=build/ipython) has no figure
     formats: a figure shows as its text, and is not drawn again into the run's notebook."""
@@ -191,3 +201,52 @@ def test_make_figures_kernels_draw_no_inline_previews(tmp_path):
     assert outputs(batch) == [["text/plain"], ["text/plain"]]
     plain = {k: v for k, v in os.environ.items() if k != "IPYTHONDIR"}
     assert outputs(plain) == [["image/png", "text/plain"], ["image/png", "text/plain"]]
+
+
+def _batches() -> dict:
+    """make figures' batches (`make batches`): name -> (notebook, the files it makes)."""
+    out = subprocess.run(["make", "--no-print-directory", "-s", "batches"], cwd=ROOT, check=True,
+                         capture_output=True, text=True).stdout
+    return {name: (notebook, files) for name, notebook, *files in (line.split() for line in out.splitlines())}
+
+
+BATCHES = _batches()
+
+
+def test_the_batches_make_every_figure_once():
+    """`make batches`, which the interrupt tests read, names every file make figures makes, once."""
+    made = [f for _, files in BATCHES.values() for f in files]
+    assert len(made) == len(set(made))
+    committed = {str(p.relative_to(ROOT)) for p in (ROOT / "figures").iterdir()}
+    assert {f for f in made if f.startswith("figures/")} == committed
+    assert {f for f in made if f.startswith("data/")} == {"data/claim_support.csv", "data/claim_robustness.csv"}
+
+
+# Ctrl-C for every batch; a SIGTERM (what a CI runner's cancel sends) for one batch of each kind.
+INTERRUPTS = [pytest.param(name, signal.SIGINT, id=f"{name}-ctrl-c") for name in BATCHES] + \
+             [pytest.param(name, signal.SIGTERM, id=f"{name}-sigterm") for name in ("kelly_1", "support")]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("batch, sig", INTERRUPTS)
+def test_an_interrupted_batch_leaves_figures_and_data_as_they_were(project_copy, batch, sig):
+    """Interrupted while its notebook runs, a batch leaves every file of figures/ and data/ as it was
+    (its own, the other batches', the support study's tables), and nothing half-written beside them."""
+    dst, env = project_copy
+    notebook, files = BATCHES[batch]
+    before = _snapshot(dst)
+    os.utime(dst / notebook)                      # the batch's notebook changed: its figures are stale
+    proc = _make(dst, env, files[0])
+    run = dst / "build" / "runs" / f"{batch}.ipynb"
+    deadline = time.time() + 180
+    while not run.exists() and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.1)
+    assert run.exists(), proc.communicate()
+    time.sleep(2.0)                               # the kernel is up and the notebook under way
+    assert proc.poll() is None, f"the {batch} batch ended before it could be interrupted"
+    os.killpg(proc.pid, sig)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode != 0, (out[-3000:], err[-3000:])
+    assert _snapshot(dst) == before, err[-3000:]
+    left = [p.name for folder in ("figures", "data") for p in (dst / folder).iterdir() if p.name.startswith(".")]
+    assert left == []

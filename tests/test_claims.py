@@ -228,6 +228,7 @@ def test_typical_or_lucky():
             S.typical("fails", 0.8), S.typical("inconclusive", 0.9)] == ["typical", "lucky", "typical", "lucky", "-"]
 
 
+@pytest.mark.slow   # make figures' path through notebook 07 (a kernel, two draws of every model): `make check`
 def test_notebook_07_runs_a_few_draws_through_papermill(tmp_path):
     """CI's small study: papermill parameters give 2 draws, written to a temporary folder."""
     out = tmp_path / "07.ipynb"

@@ -35,8 +35,9 @@ ANY = st.one_of(
     st.text(max_size=6), st.just(""), st.just("1 2"), st.just("nan"),
     st.lists(st.floats(-1e3, 1e3, allow_nan=False), max_size=3),
 )
-# VARP_FUZZ_EXAMPLES=1000 for a longer search than CI's
-FUZZ = settings(max_examples=int(os.environ.get("VARP_FUZZ_EXAMPLES", 60)), deadline=None,
+# `make test` tries 15 values per parameter; `make check` (CI) 60 (VARP_FUZZ_EXAMPLES, from the Makefile's
+# FUZZ_EXAMPLES); VARP_FUZZ_EXAMPLES=1000 for a longer search than CI's.
+FUZZ = settings(max_examples=int(os.environ.get("VARP_FUZZ_EXAMPLES", 15)), deadline=None,
                 suppress_health_check=[HealthCheck.too_slow])
 
 KELLY_PARAMETERS = ["alpha", "beta", "psi", "t_final", "h", "start_x", "start_y", "theta0_deg", "u0", "v0",
@@ -144,13 +145,17 @@ def test_notebook_09_parameters(value):
 
 # --- papermill itself, on a sample ----------------------------------------------------------------------
 
+# One notebook in `make test`; the other three, each a kernel's start and imports, in `make check`.
 @pytest.mark.parametrize("notebook, parameters, message", [
     ("03_kelly_experiments.ipynb", ["-p", "experiment", "fig03", "-p", "h", "1e-9"],
      r"t_final / h = 300000000000 would need"),
-    ("04_sphere_mvarp.ipynb", ["-p", "experiment", "fig15", "-p", "mu", "nan"],
-     r"parameter mu \(experiment fig15a\), column 'mu': 'nan' is not finite|mu .* not finite"),
-    ("06_maps.ipynb", ["-p", "grid_n", "0"], r"grid_n must be a whole number > 0, got 0"),
-    ("01_levine_swarm.ipynb", ["-p", "N", "-5"], r"N must be a whole number > 0, got -5"),
+    pytest.param("04_sphere_mvarp.ipynb", ["-p", "experiment", "fig15", "-p", "mu", "nan"],
+                 r"parameter mu \(experiment fig15a\), column 'mu': 'nan' is not finite|mu .* not finite",
+                 marks=pytest.mark.slow),
+    pytest.param("06_maps.ipynb", ["-p", "grid_n", "0"], r"grid_n must be a whole number > 0, got 0",
+                 marks=pytest.mark.slow),
+    pytest.param("01_levine_swarm.ipynb", ["-p", "N", "-5"], r"N must be a whole number > 0, got -5",
+                 marks=pytest.mark.slow),
 ])
 def test_papermill_stops_in_the_first_cells_naming_the_parameter(tmp_path, notebook, parameters, message):
     out = tmp_path / notebook

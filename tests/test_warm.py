@@ -25,6 +25,7 @@ LATER = {
 }
 
 
+@pytest.mark.slow     # make figures' machinery, like tests/test_build.py: `make check`
 @pytest.mark.parametrize("part", sorted(PARTS))
 def test_a_warmed_cache_is_what_a_later_process_loads(tmp_path, part):
     """After `warm PART` into an empty cache, a new process that runs what the notebooks run finds
@@ -40,6 +41,7 @@ def test_a_warmed_cache_is_what_a_later_process_loads(tmp_path, part):
     assert out.stdout.split()[-1] == "0"
 
 
+@pytest.mark.slow
 def test_an_unwarmed_cache_misses():
     """The check above can fail: in an empty cache, the Kelly run is compiled (one miss)."""
     with tempfile.TemporaryDirectory() as empty:

@@ -54,6 +54,20 @@ def save_figure(fig, path, dpi: int = DPI) -> Path:
     return path
 
 
+def save_into(figures_dir, name: str, fig):
+    """Save `fig` as `figures_dir`/`name` (atomically, as `save_figure`) and return it, so that a
+    notebook cell shows it; with `figures_dir` None (nbval's runs) nothing is drawn or written.
+
+    >>> import matplotlib.figure
+    >>> fig = matplotlib.figure.Figure(figsize=(1, 1))
+    >>> save_into(None, "nothing.png", fig) is fig
+    True
+    """
+    if figures_dir is not None:
+        save_figure(fig, Path(figures_dir) / name)
+    return fig
+
+
 def write_text(path, text: str) -> Path:
     """Write text atomically (CSV tables, JSON parameter files)."""
     path = Path(path)
