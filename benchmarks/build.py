@@ -7,8 +7,10 @@
 The issue's measurement: `make clean` (build/ and numba's caches go), every file under varp/,
 notebooks/ and data/ touched, so that every figure is remade; then `make -jN figures`, timed; then
 `make figures` again with nothing changed. Each batch of figures prints its own seconds (`<==` lines
-of the Makefile); they are listed here longest first, beside their share of the budget (60 s for the
-paper's figures and the support study, 3 minutes for the whole build). The committed figures must
+of the Makefile); they are listed here longest first, beside their share of their sum, the build's work
+in core-seconds (each batch runs on one core's slot). How well make packs them onto the cores is the
+ratio of the wall time to that sum divided by the cores: 1.00 is a perfect packing, and the target is
+at most 1.10 (at most 372 core-s of work for today's chapters). The committed figures must
 come out byte-identical: `git status --short figures data` is printed at the end. The machine's load
 average is printed before and after: on a shared machine, a load above the number of cores makes
 every time longer.
@@ -25,7 +27,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-BUDGET = 180.0
+WORK = 372.0      # core-seconds: the batches' sum on 2026-12-18, which new work must not exceed unannounced
+PACKING = 1.10    # at most this times the sum over the cores
 LINE = re.compile(r"^<== (\S+): (\d+) (?:figures|files) in ([\d.]+) s")
 
 
@@ -58,15 +61,17 @@ def main(argv=None):
     saved.write_text(log)
     batches = sorted(((float(s), name, int(n)) for name, n, s in
                       (m.groups() for m in map(LINE.match, log.splitlines()) if m)), reverse=True)
-    print(f"make -j{args.jobs} figures, every figure remade: {wall:.1f} s "
-          f"({100 * wall / BUDGET:.0f} % of the {BUDGET:.0f} s budget); load average now "
+    print(f"make -j{args.jobs} figures, every figure remade: {wall:.1f} s; load average now "
           f"{os.getloadavg()[0]:.2f}")
     print(f"{'batch':<12} {'made':>5} {'seconds':>8} {'share of the sum':>17}")
     total = sum(b[0] for b in batches)
     for seconds, name, n in batches:
         print(f"{name:<12} {n:>5} {seconds:8.1f} {100 * seconds / total:16.0f} %")
-    print(f"{'sum':<12} {'':>5} {total:8.1f}   (the notebook runs' seconds; wall {wall:.1f} s on "
-          f"{args.jobs} cores; make's output in {saved.relative_to(ROOT)})")
+    print(f"{'sum':<12} {'':>5} {total:8.1f}   (the notebook runs' seconds, the build's work in core-s; "
+          f"at most {WORK:.0f}: {'yes' if total <= WORK else 'no'}; make's output in {saved.relative_to(ROOT)})")
+    ratio = wall / (total / args.jobs)
+    print(f"packing: wall / (sum / {args.jobs} cores) = {wall:.1f} / {total / args.jobs:.1f} = {ratio:.3f} "
+          f"(target at most {PACKING:.2f}: {'met' if ratio <= PACKING else 'not met'})")
     noop, _ = run_make(["figures"])
     print(f"make figures again, nothing changed: {noop:.2f} s")
     status = subprocess.run(["git", "status", "--short", "figures", "data"], cwd=ROOT, capture_output=True,
