@@ -30,10 +30,18 @@ def load() -> str:
 
 
 def timed(args, cwd, env) -> float:
+    """Run `args` in the clone, print its seconds (and the batches' `<==` lines of make figures), and
+    keep its output in the clone's build/benchmarks/."""
     print(f"$ {' '.join(args)}   (load {load()})", flush=True)
     t = time.perf_counter()
     out = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True)
     elapsed = time.perf_counter() - t
+    logs = Path(cwd) / "build" / "benchmarks"
+    logs.mkdir(parents=True, exist_ok=True)
+    (logs / f"fresh_{'_'.join(args[1:])}.log").write_text(out.stdout + out.stderr)
+    for line in out.stdout.splitlines():
+        if line.startswith("<== ") or "built by uv" in line:
+            print(f"  {line.strip()}")
     if out.returncode:
         sys.stdout.write(out.stdout[-4000:] + out.stderr[-4000:])
         raise SystemExit(f"{' '.join(args)} failed ({out.returncode}) after {elapsed:.1f} s")

@@ -150,14 +150,13 @@ def test_failed_figure_run_names_the_experiment_and_keeps_the_figure(project_cop
     table = dst / "data" / "kelly_experiments.csv"
     table.write_text(table.read_text().replace("fig02,Fig 2,\"single target, no obstacles\",0.2,",
                                                "fig02,Fig 2,\"single target, no obstacles\",-0.2,"))
-    fig = dst / "figures" / "fig02.png"
-    original = fig.read_bytes()
+    before = _snapshot(dst)
     proc = _make(dst, env, "figures/fig02.png")
     out, err = proc.communicate(timeout=300)
     assert proc.returncode != 0
     assert "experiment fig02 failed" in err      # its batch ran fig02 alone: the only stale figure
     assert "alpha must be > 0, got -0.2" in out + err
-    assert fig.read_bytes() == original
+    assert _snapshot(dst) == before              # every figure and table as it was, fig02's included
 
 
 @pytest.mark.slow
