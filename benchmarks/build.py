@@ -55,14 +55,17 @@ def main(argv=None):
         for path in (ROOT / folder).rglob("*"):
             if path.is_file() and "__pycache__" not in path.parts:
                 os.utime(path, (now, now))
+    from fresh_clone import cpu_times, steal_share
+    cpu = cpu_times()
     wall, log = run_make([f"-j{args.jobs}", "figures"])
+    stolen = steal_share(cpu, cpu_times())
     saved = ROOT / "build" / "benchmarks" / "build.log"
     saved.parent.mkdir(parents=True, exist_ok=True)
     saved.write_text(log)
     batches = sorted(((float(s), name, int(n)) for name, n, s in
                       (m.groups() for m in map(LINE.match, log.splitlines()) if m)), reverse=True)
     print(f"make -j{args.jobs} figures, every figure remade: {wall:.1f} s; load average now "
-          f"{os.getloadavg()[0]:.2f}")
+          f"{os.getloadavg()[0]:.2f}; CPU stolen by the host during it: {100 * stolen:.0f} %")
     print(f"{'batch':<12} {'made':>5} {'seconds':>8} {'share of the sum':>17}")
     total = sum(b[0] for b in batches)
     for seconds, name, n in batches:

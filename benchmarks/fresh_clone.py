@@ -8,7 +8,9 @@
 the set-up and without it (`make setup` is run, and timed, on its own first). uv's and pip's download
 caches are left as they are (say `--cold-uv-cache` for an empty uv cache). The targets (issue 22):
 `make setup` under 60 s, `make test` at most 150 s, the README's two commands at most 6 minutes
-together, set-up included, on a quiet two-core machine: the load average is printed before each step.
+together, set-up included, on a quiet two-core machine: the load average is printed before each step, and the share of CPU
+time the hypervisor gave to other machines during it (steal; above a few per cent the host is busy
+and the times are long).
 """
 
 from __future__ import annotations
@@ -29,13 +31,28 @@ def load() -> str:
     return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
+def cpu_times() -> list:
+    """The machine's CPU times (/proc/stat's first line: user, nice, system, idle, iowait, irq,
+    softirq, steal)."""
+    with open("/proc/stat") as f:
+        return [int(x) for x in f.readline().split()[1:9]]
+
+
+def steal_share(before, after) -> float:
+    """The share of CPU time the hypervisor gave to other machines between two readings: on a shared
+    host, a step timed while it is high ran on part of the machine."""
+    d = [b - a for a, b in zip(before, after)]
+    return d[7] / sum(d) if sum(d) else 0.0
+
+
 def timed(args, cwd, env) -> float:
     """Run `args` in the clone, print its seconds (and the batches' `<==` lines of make figures), and
     keep its output in the clone's build/benchmarks/."""
     print(f"$ {' '.join(args)}   (load {load()})", flush=True)
-    t = time.perf_counter()
+    t, cpu = time.perf_counter(), cpu_times()
     out = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True)
     elapsed = time.perf_counter() - t
+    stolen = steal_share(cpu, cpu_times())
     logs = Path(cwd) / "build" / "benchmarks"
     logs.mkdir(parents=True, exist_ok=True)
     (logs / f"fresh_{'_'.join(args[1:])}.log").write_text(out.stdout + out.stderr)
@@ -45,7 +62,7 @@ def timed(args, cwd, env) -> float:
     if out.returncode:
         sys.stdout.write(out.stdout[-4000:] + out.stderr[-4000:])
         raise SystemExit(f"{' '.join(args)} failed ({out.returncode}) after {elapsed:.1f} s")
-    print(f"  {elapsed:.1f} s", flush=True)
+    print(f"  {elapsed:.1f} s (CPU stolen by the host: {100 * stolen:.0f} %)", flush=True)
     return elapsed
 
 
