@@ -1,0 +1,57 @@
+"""A misspelt papermill parameter stops every notebook in its first cells, naming the close match
+(varp/parameters.py), instead of running the table's values silently."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from varp.parameters import assigned_names, unknown_parameters
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+
+
+def parameters_cell(path):
+    code = [c for c in nbformat.read(path, 4).cells if c.cell_type == "code"]
+    k = next(k for k, c in enumerate(code) if "parameters" in c.metadata.get("tags", []))
+    return k, code
+
+
+def misspelt(name: str) -> str:
+    """The name with its last two letters swapped (alpha -> alpah)."""
+    return name[:-2] + name[-1] + name[-2]
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_every_notebook_checks_its_parameter_names_first(path):
+    k, code = parameters_cell(path)
+    assert k == 0 and "refuse_unknown_parameters(In)" in code[1].source
+    declared = assigned_names(code[0].source)
+    assert declared, "the parameters cell assigns its parameters"
+    history = ["", code[0].source, "# Parameters\n" + "".join(f"{misspelt(n)} = 1\n" for n in declared[:1])]
+    assert unknown_parameters(history) == [(misspelt(declared[0]), [declared[0]])]
+
+
+def test_the_close_matches_are_named_and_known_names_pass():
+    history = ["", "alpha = None\nCa_T = None\nCr_T = None", "# Parameters\nalpha = 0.5\nCa_t = 2\nbeta = 1\n"]
+    assert unknown_parameters(history) == [("Ca_t", ["Ca_T"]), ("beta", [])]
+    assert unknown_parameters(["", "alpha = None", "# Parameters\nalpha = 0.5\n"]) == []
+
+
+@pytest.mark.parametrize("path", [pytest.param(p, marks=[] if p.name.startswith("03") else pytest.mark.slow)
+                                  for p in NOTEBOOKS], ids=lambda p: p.name)
+def test_papermill_refuses_a_misspelt_parameter_in_the_first_cells(tmp_path, path):
+    k, code = parameters_cell(path)
+    name = assigned_names(code[0].source)[0]
+    out = tmp_path / path.name
+    res = subprocess.run([sys.executable, "-m", "papermill", "--cwd", str(ROOT / "notebooks"), "--no-progress-bar",
+                          str(path), str(out), "-p", misspelt(name), "1"], capture_output=True, text=True, timeout=300)
+    assert res.returncode != 0
+    assert f"unknown parameter '{misspelt(name)}' (did you mean '{name}'?)" in res.stderr, res.stderr[-2000:]
+    cells = [c for c in json.loads(out.read_text())["cells"] if c["cell_type"] == "code"]
+    failed = [i for i, c in enumerate(cells) if any(o.get("output_type") == "error" for o in c.get("outputs", []))]
+    assert failed == [2], failed     # parameters, papermill's injected cell, then this check: nothing else ran
