@@ -308,7 +308,7 @@ test: $(STAMP) $(BATCH_CONFIG)
 FUZZ_EXAMPLES ?= 60
 check: $(STAMP)
 	@$(MAKE) --no-print-directory test
-	$(BATCH_KERNEL) VARP_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PYTEST) -n $(JOBS) --dist loadscope \
+	$(BATCH_KERNEL) VARP_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) $(PYTEST) -n $(JOBS) --dist loadscope -m "not slow" \
 	  tests/test_fuzz.py $(PYTEST_ARGS)
 	$(BATCH_KERNEL) $(PYTEST) -n $(JOBS) -m slow tests --ignore=tests/browser $(PYTEST_ARGS)
 	@$(MAKE) --no-print-directory figures

@@ -22,6 +22,7 @@ set-up from a row (`build_setup`) and how to turn a run into metrics (`compute_m
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import pandas as pd
@@ -307,6 +308,17 @@ def check(table: pd.DataFrame) -> None:
 # the report base class: experiments of one table, their runs, metrics and claims
 # --------------------------------------------------------------------------------------------------
 
+def run_folder(selected, overrides: dict) -> str:
+    """The folder a run with overrides writes into, named after the run: its experiments, then each
+    override as the user gave it, by name.
+
+    >>> run_folder(["fig03"], {"alpha": 0.5}), run_folder(["fig06"], {"obstacles_x": "10 11", "Cr_O": 2})
+    ('fig03_alpha=0.5', 'fig06_Cr_O=2_obstacles_x=10,11')
+    """
+    text = "_".join(selected) + "".join(f"_{k}={v}" for k, v in sorted(overrides.items()))
+    return re.sub(r"[^A-Za-z0-9._=,+-]", "-", re.sub(r"\s+", ",", text.strip()))
+
+
 class ClaimsReport:
     """Experiments of one table, their runs, metrics and claims.
 
@@ -362,9 +374,13 @@ class ClaimsReport:
 
     # -- shared ----------------------------------------------------------------------------------
     def select(self, selected: list) -> None:
-        """Fix the selected experiments and build (and so check) their set-ups now, before any run."""
+        """Fix the selected experiments and build (and so check) their set-ups now, before any run. A
+        run with overrides saves its figures in a folder of its own under `figures_dir`, named after
+        it (`run_folder`), so that it never overwrites the figure of another run."""
         self.selected = list(selected)
         self._setups = {e: self.build_setup(e, self.overrides) for e in self.selected}
+        if self.overrides and self.figures_dir is not None:
+            self.figures_dir = self.figures_dir / run_folder(self.selected, self.overrides)
 
     def is_selected(self, exp: str) -> bool:
         return exp in self.selected
@@ -410,8 +426,13 @@ class ClaimsReport:
             check(table)
 
     def parameter_table(self, cols: list, list_cols=()) -> pd.DataFrame:
-        """The table's rows in short, the values a reader compares with the captions."""
-        out = pd.DataFrame([{c: self.rows[e][c] for c in cols} for e in self.rows], index=list(self.rows))
+        """The table's rows in short, the values a reader compares with the captions. With overrides,
+        a selected row shows the values its run uses, and a last column names what was overridden."""
+        rows = {e: self.setup(e).row if self.overrides and self.is_selected(e) else self.rows[e] for e in self.rows}
+        out = pd.DataFrame([{c: rows[e][c] for c in cols} for e in rows], index=list(rows))
         for c in list_cols:
             out[c] = [" ".join(f"{v:g}" for v in vals) or "-" for vals in out[c]]
+        if self.overrides:
+            out["overridden"] = [", ".join(f"{k}={rows[e][k]}" for k in rows[e].get("overridden", ())) or "-"
+                                 for e in rows]
         return out

@@ -95,10 +95,16 @@ def _number(v) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
-def parameter_text(name: str, value, chosen: bool = False, unit: str = "") -> str:
-    """'$\\alpha$ = 0.2', in the paper's symbol, with its unit and a dagger if we chose it."""
+#: How a figure marks a value that a run's override set (the caption line ends with OVERRIDDEN_NOTE).
+OVERRIDDEN_MARK = "*"
+OVERRIDDEN_NOTE = "(* set by this run)"
+
+
+def parameter_text(name: str, value, chosen: bool = False, unit: str = "", overridden: bool = False) -> str:
+    """'$\\alpha$ = 0.2', in the paper's symbol, with its unit, a dagger if we chose it, and a star
+    if the run's override set it."""
     text = f"${SYMBOLS.get(name, name)}$ = {value if isinstance(value, str) else _number(value)}"
-    return text + (f" {unit}" if unit else "") + ("†" if chosen else "")
+    return text + (f" {unit}" if unit else "") + ("†" if chosen else "") + (OVERRIDDEN_MARK if overridden else "")
 
 
 def radians_text(degrees: float) -> str:
@@ -117,7 +123,8 @@ def caption_line(row: dict, names, units: dict | None = None) -> str:
     """The parameters `names` of a table row, comma-separated, the chosen ones marked."""
     units = units or {}
     chosen = set(row.get("chosen", ()))
-    return ", ".join(parameter_text(n, row[n], n in chosen, units.get(n, "")) for n in names)
+    overridden = set(row.get("overridden", ()))
+    return ", ".join(parameter_text(n, row[n], n in chosen, units.get(n, ""), n in overridden) for n in names)
 
 
 _GREEK = re.compile(r"\b(alpha|beta|psi|mu|theta|omega)\b")

@@ -147,7 +147,14 @@ def pick(rows: dict, experiment, path="table") -> dict:
 
 
 def with_overrides(row: dict, schema: dict, overrides: dict, experiment: str) -> tuple[dict, dict]:
-    """Apply the non-None `overrides` to a row; returns (new row, the overrides actually applied)."""
+    """Apply the non-None `overrides` to a row; returns (new row, the overrides actually applied). The
+    new row names its overridden columns in `overridden` (figures mark them *).
+
+    >>> row, applied = with_overrides({"alpha": 0.2, "h": 0.01, "chosen": ("h",)}, {"alpha": "float", "h": "float"},
+    ...                               {"alpha": 0.5, "h": None}, "fig03")
+    >>> row["alpha"], row["overridden"], row["chosen"], applied
+    (0.5, ('alpha',), ('h',), {'alpha': 0.5})
+    """
     applied = {}
     row = dict(row)
     for name, value in (overrides or {}).items():
@@ -158,6 +165,11 @@ def with_overrides(row: dict, schema: dict, overrides: dict, experiment: str) ->
                              f"parameters: {', '.join(schema)}")
         row[name] = parse_cell(schema[name], value, f"parameter {name} (experiment {experiment})")
         applied[name] = row[name]
+    if applied:
+        # what a figure or table of this run shows: the run's values, the overridden ones marked, and
+        # no longer marked as ours (a value the user set is neither the paper's nor our choice)
+        row["overridden"] = tuple(applied)
+        row["chosen"] = tuple(c for c in row.get("chosen", ()) if c not in applied)
     return row, applied
 
 

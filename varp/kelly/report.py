@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from ..claims import ClaimsReport, claims_for, evaluate, references, support_table
-from ..figures import caption_line, parameter_text, radians_text, symbols
+from ..figures import OVERRIDDEN_MARK, OVERRIDDEN_NOTE, caption_line, parameter_text, radians_text, symbols
 from ..io import save_paper_figure
 from ..paths import DATA
 from ..tables import pick
@@ -91,7 +91,7 @@ class KellyReport(ClaimsReport):
         row = self.rows[exp]
         title = self.overridden_title(f"{row['figure']} ({exp}): {symbols(row['label'])}")
         fig = kelly_figure(run, setup, title, plot_extent(setup, run), m["arrival_time"],
-                           caption_parameters(row))
+                           caption_parameters(setup.row))     # the run's values, overridden or not
         if self.figures_dir is not None:
             save_paper_figure(fig, self.figures_dir, exp)
         self.judge(self.claims_table(exp))
@@ -107,15 +107,21 @@ def caption_parameters(row: dict) -> str:
     """
     names = ["alpha", "beta", "Ca_T", "la_T"] + (["Cr_T", "lr_T"] if row["Cr_T"] else [])
     names += ["Cr_O", "lr_O"] if row["Cr_O"] else []
-    text = caption_line(row, names + ["t_final"], {"beta": "kg/s", "t_final": "s"})
-    chosen = set(row["chosen"])
-    text += ", " + parameter_text("theta0", radians_text(row["theta0_deg"]), "theta0_deg" in chosen, "rad")
-    mark = "†" if {"start_x", "start_y"} & chosen else ""
-    text += f"; start ({row['start_x']:g}, {row['start_y']:g}){mark}"
-    mark = "†" if {"target_x", "target_y"} & chosen else ""
-    text += f", target ({row['target_x']:g}, {row['target_y']:g}){mark}"
-    if row["Cr_O"] and {"obstacles_x", "obstacles_y"} & chosen:
-        text += ", obstacles' places†"
+    names += [n for n in ("h", "psi") if n in row.get("overridden", ())]    # shown only when a run sets them
+    text = caption_line(row, names + ["t_final"], {"beta": "kg/s", "t_final": "s", "psi": "kg m²/s", "h": "s"})
+    chosen, overridden = set(row["chosen"]), set(row.get("overridden", ()))
+
+    def mark(*columns):
+        return ("†" if set(columns) & chosen else "") + (OVERRIDDEN_MARK if set(columns) & overridden else "")
+
+    text += ", " + parameter_text("theta0", radians_text(row["theta0_deg"]), "theta0_deg" in chosen, "rad",
+                                  "theta0_deg" in overridden)
+    text += f"; start ({row['start_x']:g}, {row['start_y']:g}){mark('start_x', 'start_y')}"
+    text += f", target ({row['target_x']:g}, {row['target_y']:g}){mark('target_x', 'target_y')}"
+    if row["Cr_O"] and {"obstacles_x", "obstacles_y"} & (chosen | overridden):
+        text += f", obstacles' places{mark('obstacles_x', 'obstacles_y')}"
+    if overridden:
+        text += " " + OVERRIDDEN_NOTE
     return text
 
 

@@ -247,6 +247,8 @@ class SwarmReport:
                 and self.figures_dir.resolve() == FIGURES.resolve()):
             raise ValueError(f"a run with overridden parameters {sorted(self.overrides)} must not write "
                              "into figures/")
+        if self.overrides and self.figures_dir is not None:   # a folder of its own, named after the run
+            self.figures_dir = self.figures_dir / claims.run_folder(["swarm"], self.overrides)
         for name in SINGLE_RUNS:
             self.exps[name].update({k: v for k, v in self.overrides.items() if k in ("N", "steps", "seed")})
         self.exps["mill"].update({k: v for k, v in self.overrides.items() if k in ("C", "l")})
