@@ -31,6 +31,12 @@ export SOURCE_DATE_EPOCH := 0
 # those last bits. Capping numpy at AVX2 (x86-64-v3) gives the same bytes on every x86-64 machine
 # that has AVX2 (a name the machine lacks is ignored).
 export NPY_DISABLE_CPU_FEATURES := X86_V4 AVX512_ICL AVX512_SPR
+# OpenBLAS (numpy's and scipy's BLAS: matmul, dot, norms) picks its kernels by CPU at run time too, and
+# on an AVX-512 Xeon its SkylakeX kernels sum in another order than on an AMD EPYC (whose Zen kernels are
+# OpenBLAS's Haswell ones): fig20.pdf's sphere image and numerics_convergence.png came out different
+# there. Haswell's kernels (AVX2) on every x86-64 machine give the same bytes (measured 2026-12-21 on the
+# Xeon against the figures the EPYC made).
+export OPENBLAS_CORETYPE := Haswell
 # Notebooks run by make (figures, tests) show no progress bars.
 export VARP_BATCH := 1
 

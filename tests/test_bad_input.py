@@ -141,7 +141,7 @@ def test_unknown_experiment_id():
 @pytest.mark.parametrize("overrides, match", [
     (dict(alpha="fast"), r"parameter alpha \(experiment fig03\): 'fast' is not a number"),
     (dict(h=-0.01), r"h must be > 0, got -0\.01"),
-    (dict(lr_O="0"), r"Source\.lr must be > 0 where Source\.Cr = 3\.0 is non-zero, got 0\.0"),
+    (dict(lr_O="0"), r"\(experiment fig03\): lr_O must be > 0 where Cr_O = 3\.0 is non-zero, got 0\.0"),
     (dict(obstacles_x="10 11"), r"obstacles_x has 2 values but obstacles_y has 1"),
     (dict(start_x=10.0, start_y=8.0), r"inside obstacle"),
     (dict(wind=3.0), r"override 'wind' is not a parameter of the table"),
@@ -206,8 +206,8 @@ from varp.mvarp.setups import sphere_setup  # noqa: E402
     (dict(steps=2.5), r"parameter steps \(experiment fig17\): 2\.5 is not a whole number"),
     (dict(mu=float("inf")), r"parameter mu \(experiment fig17\): inf is not finite"),
     (dict(alpha=-1.0), r"alpha must be > 0, got -1\.0"),
-    (dict(lr_O="0"), r"Source\.lr must be > 0 where Source\.Cr = 2\.0 is non-zero, got 0\.0"),
-    (dict(Cr_T=-0.3), r"Source\.Cr must be >= 0, got -0\.3"),
+    (dict(lr_O="0"), r"\(panel fig17\): lr_O must be > 0 where Cr_O = 2\.0 is non-zero, got 0\.0"),
+    (dict(Cr_T=-0.3), r"\(panel fig17\): Cr_T must be >= 0, got -0\.3"),
     (dict(obstacle_lat="0 1"), r"obstacle_lat has 2 values but obstacle_lon has 1"),
 ])
 def test_sphere_setups_are_checked_before_anything_runs(overrides, match):

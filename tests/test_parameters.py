@@ -55,3 +55,17 @@ def test_papermill_refuses_a_misspelt_parameter_in_the_first_cells(tmp_path, pat
     cells = [c for c in json.loads(out.read_text())["cells"] if c["cell_type"] == "code"]
     failed = [i for i, c in enumerate(cells) if any(o.get("output_type") == "error" for o in c.get("outputs", []))]
     assert failed == [2], failed     # parameters, papermill's injected cell, then this check: nothing else ran
+
+
+@pytest.mark.parametrize("build, experiment, overrides, message", [
+    ("kelly", "fig03", {"lr_O": -1}, r"\(experiment fig03\): lr_O must be > 0 where Cr_O = 3.0 is non-zero, got -1.0"),
+    ("kelly", "fig03", {"Cr_T": 1, "lr_T": -2}, r"lr_T must be > 0 where Cr_T = 1.0 is non-zero, got -2.0"),
+    ("kelly", "fig03", {"Cr_O": -1}, r"Cr_O must be >= 0, got -1.0"),
+    ("sphere", "fig17", {"lr_O": 0}, r"\(panel fig17\): lr_O must be > 0 where Cr_O = 2.0 is non-zero, got 0.0"),
+    ("sphere", "fig17", {"la_T": -1}, r"la_T must be > 0 where Ca_T = 5.0 is non-zero, got -1.0"),
+])
+def test_a_bad_magnitude_is_named_as_the_user_typed_it(build, experiment, overrides, message):
+    from varp.kelly.setups import kelly_setup
+    from varp.mvarp.setups import sphere_setup
+    with pytest.raises(ValueError, match=message):
+        (kelly_setup if build == "kelly" else sphere_setup)(experiment, overrides)
