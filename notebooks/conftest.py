@@ -28,9 +28,11 @@ def with_parameters(source: str, parameters: dict = NBVAL_PARAMETERS) -> str:
     'figures_dir = "../build/figures"  # where\\nworkers = 2\\n# nbval (notebooks/conftest.py), as papermill would inject:\\nfigures_dir = None'
     >>> with_parameters("seed = 2022")
     'seed = 2022'
+    >>> with_parameters('figures_dir: str = "x"').endswith("figures_dir = None")     # annotated, for --help-notebook
+    True
     """
     lines = [f"{name} = {value!r}" for name, value in parameters.items()
-             if re.search(rf"^{re.escape(name)}\s*=", source, flags=re.MULTILINE)]
+             if re.search(rf"^{re.escape(name)}\s*(:[^=\n]*)?=", source, flags=re.MULTILINE)]
     if not lines:
         return source
     return "\n".join([source, "# nbval (notebooks/conftest.py), as papermill would inject:", *lines])

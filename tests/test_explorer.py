@@ -112,6 +112,24 @@ def test_without_a_frontend_the_explorer_shows_its_first_figure_and_no_widget(mo
     assert interactive() is False                 # no kernel here
     assert explore(KellyExplorer("fig03", t_final=20.0)) is None
     out = capsys.readouterr().out
-    assert "does not reach the target" in out and "Figure(1100x440)" in out
+    assert "does not reach the target" in out and ".figure(...) returns the Figure" in out   # not Figure(1100x440)
     monkeypatch.setenv("VARP_BATCH", "1")
     assert interactive() is False
+
+
+def test_explorers_in_a_script_return_the_figure_and_show_says_how(capsys):
+    """Outside a notebook `show` cannot draw inline: it prints the summary and points to `figure`,
+    which returns the Figure at the given values (its title says them)."""
+    import matplotlib.figure
+
+    from varp.explorers.kelly import KellyExplorer
+    from varp.explorers.panel import in_notebook
+    assert not in_notebook()
+    explorer = KellyExplorer("fig03")
+    explorer.show(alpha=0.4)
+    out = capsys.readouterr().out
+    assert "reaches the target" in out and ".figure(...) returns the Figure" in out
+    fig = explorer.figure(alpha=0.4)
+    assert isinstance(fig, matplotlib.figure.Figure)
+    assert any("alpha = 0.4" in t.get_text() for t in fig.texts + [a.title for a in fig.axes]) or \
+        "alpha = 0.4" in (fig._suptitle.get_text() if fig._suptitle else "")

@@ -69,3 +69,13 @@ def test_a_bad_magnitude_is_named_as_the_user_typed_it(build, experiment, overri
     from varp.mvarp.setups import sphere_setup
     with pytest.raises(ValueError, match=message):
         (kelly_setup if build == "kelly" else sphere_setup)(experiment, overrides)
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_help_notebook_gives_every_parameters_type(path):
+    """`papermill --help-notebook` reads each parameter's annotation (`alpha: float = None  # ...`)."""
+    from papermill.inspection import inspect_notebook
+    found = inspect_notebook(str(path))
+    assert found and set(found) == set(assigned_names(parameters_cell(path)[1][0].source))
+    untyped = [name for name, p in found.items() if p["inferred_type_name"] in ("None", "Unknown type")]
+    assert untyped == []

@@ -113,11 +113,23 @@ class Explorer:
         self.last = (setup, run)
         return self.canvas.figure
 
+    def figure(self, **values):
+        """The figure at `values` (the sliders' names, e.g. `alpha=0.4`), as a matplotlib Figure, in a
+        notebook or anywhere else: in a script, `KellyExplorer("fig03").figure(alpha=0.4).savefig("a.png")`.
+        A value that varp refuses raises its ValueError."""
+        return self.draw(**values)
+
     def show(self, **values) -> None:
-        """The figure at `values` as a PNG, and its summary line (what a batch run stores)."""
+        """In a notebook, the figure at `values`, inline, and its summary line (what a batch run stores).
+        Outside one (a script, a terminal) there is nowhere to draw it inline: the summary is printed
+        with a hint to `figure`, which returns the Figure to save."""
         fig = self.draw(**values)
         print(self.summary(*self.last))
-        display(fig)
+        if in_notebook():
+            display(fig)
+        else:
+            print(f"(not in a notebook, so nothing is drawn: {type(self).__name__}(...).figure(...) returns "
+                  "the Figure, e.g. to .savefig('explorer.png'))")
 
 
 def source_sliders(setup) -> tuple[dict, dict]:
@@ -131,6 +143,14 @@ def source_sliders(setup) -> tuple[dict, dict]:
         Cr, lr, Cr0, lr0 = "Cr_T", "lr_T", setup.target.Cr, setup.target.lr
     columns = {"alpha": "alpha", "Ca": "Ca_T", "la": "la_T", "Cr": Cr, "lr": lr}
     return columns, {"alpha": setup.alpha, "Ca": setup.target.Ca, "la": setup.target.la, "Cr": Cr0, "lr": lr0}
+
+
+def in_notebook() -> bool:
+    """Whether this runs in a Jupyter kernel (a notebook, papermill, nbval), where `display` draws a
+    figure inline, rather than in a script or a terminal, where it would print `Figure(1100x440)`."""
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None else None
+    return getattr(shell, "kernel", None) is not None
 
 
 def interactive() -> bool:
