@@ -9,8 +9,8 @@
 #                   claims and the tables, in build/html (sources laid out in build/site-src)
 #   make test-html  build the web edition, then open every page in headless Chromium (tests/browser)
 #   make notebooks  re-execute the committed notebooks in place (refreshes the outputs nbval checks)
-#   make lab        JupyterLab on the notebooks (and the explorers' sliders), at http://127.0.0.1:8888/lab
-#   make clean      remove what the build made (build/, caches; not .venv: see distclean)
+#   make lab        JupyterLab on copies of the notebooks (build/lab; the explorers' sliders), at http://127.0.0.1:8888/lab
+#   make clean      remove what the build made (build/ but make lab's copies, caches; not .venv: see distclean)
 
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -40,7 +40,7 @@ export OPENBLAS_CORETYPE := Haswell
 # Notebooks run by make (figures, tests) show no progress bars.
 export VARP_BATCH := 1
 
-.PHONY: all setup figures all-figures batches test check html test-html notebooks lab clean distclean
+.PHONY: all setup figures all-figures batches test check html test-html notebooks lab lab-copies clean distclean
 all: figures
 
 # ---------------------------------------------------------------- environment
@@ -349,20 +349,31 @@ notebooks: $(STAMP)
 	  mv -f $$out $$nb; \
 	done
 
-# JupyterLab on this machine only, at LAB_PORT (jupyter prints the URL with its token to open). Its
-# kernels run without VARP_BATCH, so the explorers of notebooks 03-04 show their sliders and long
-# sweeps their progress bars. As root (a container, a classroom VM) JupyterLab refuses to start
-# unless told --allow-root.
+# JupyterLab on this machine only, at LAB_PORT (jupyter prints the URL with its token to open), on
+# copies of the notebooks in build/lab/notebooks (`make lab-copies`): JupyterLab saves as one edits, and
+# a student's edits must never reach notebooks/, which nbval checks. A copy is made once and then kept,
+# edits and all (`make clean` keeps build/lab too); `make lab FRESH=1` copies the committed notebooks
+# afresh over them. Only the notebooks are copied (no conftest.py). Its kernels run without VARP_BATCH,
+# so the explorers of notebooks 03-04 show their sliders and long sweeps their progress bars. As root (a
+# container, a classroom VM) JupyterLab refuses to start unless told --allow-root.
 LAB_PORT ?= 8888
-lab: $(STAMP)
-	@echo "==> JupyterLab on notebooks/: open http://127.0.0.1:$(LAB_PORT)/lab with the token in the URL" \
+LAB := build/lab
+FRESH ?=
+lab-copies:
+	@mkdir -p $(LAB)/notebooks
+	@for nb in $(NOTEBOOKS); do copy=$(LAB)/notebooks/$$(basename $$nb); \
+	  if [[ ! -e $$copy || -n "$(FRESH)" ]]; then cp $$nb $$copy; fi; done
+lab: lab-copies | $(STAMP)
+	@echo "==> JupyterLab on copies of the notebooks in $(LAB)/notebooks (edits stay there; make lab FRESH=1" \
+	  "copies the committed ones afresh): open http://127.0.0.1:$(LAB_PORT)/lab with the token in the URL" \
 	  "it prints below (Ctrl-C twice stops it)"
-	env -u VARP_BATCH $(VENV)/bin/jupyter lab notebooks --ServerApp.ip=127.0.0.1 --ServerApp.port=$(LAB_PORT) \
+	env -u VARP_BATCH $(VENV)/bin/jupyter lab $(LAB)/notebooks --ServerApp.ip=127.0.0.1 --ServerApp.port=$(LAB_PORT) \
 	  --ServerApp.open_browser=False $$([[ $$(id -u) == 0 ]] && echo --allow-root)
 
-clean:
-	rm -rf build .pytest_cache .hypothesis
+clean:   # all of build/ but the students' notebooks of make lab (build/lab; distclean removes them too)
+	@if [[ -d build ]]; then find build -mindepth 1 -maxdepth 1 ! -name lab -exec rm -rf {} +; fi
+	rm -rf .pytest_cache .hypothesis
 	find . -name __pycache__ -prune -not -path "./$(VENV)/*" -exec rm -rf {} +
 
 distclean: clean
-	rm -rf $(VENV)
+	rm -rf $(VENV) build

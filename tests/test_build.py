@@ -249,3 +249,22 @@ def test_an_interrupted_batch_leaves_figures_and_data_as_they_were(project_copy,
     assert _snapshot(dst) == before, err[-3000:]
     left = [p.name for folder in ("figures", "data") for p in (dst / folder).iterdir() if p.name.startswith(".")]
     assert left == []
+
+
+def test_make_lab_works_on_copies_that_it_keeps(tmp_path):
+    """`make lab` opens copies of the notebooks (build/lab/notebooks, here LAB=tmp): a student's edits
+    stay in the copy, are kept by the next `make lab`, and FRESH=1 copies the committed notebook anew."""
+    def copies(*extra):
+        subprocess.run(["make", "--no-print-directory", "-s", "lab-copies", f"LAB={tmp_path}", *extra], cwd=ROOT,
+                       check=True, capture_output=True)
+    copies()
+    made = sorted(p.name for p in (tmp_path / "notebooks").iterdir())
+    assert made == sorted(p.name for p in (ROOT / "notebooks").glob("*.ipynb")) and "conftest.py" not in made
+    edited = tmp_path / "notebooks" / "03_kelly_experiments.ipynb"
+    edited.write_text(edited.read_text().replace("experiment: str = \\\"all\\\"", "experiment: str = \\\"fig03\\\""))
+    committed = (ROOT / "notebooks" / "03_kelly_experiments.ipynb").read_text()
+    assert edited.read_text() != committed
+    copies()
+    assert edited.read_text() != committed                 # kept
+    copies("FRESH=1")
+    assert edited.read_text() == committed                 # afresh, on request
