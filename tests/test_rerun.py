@@ -19,15 +19,13 @@ def texts(fig) -> str:
     return "\n".join(t.get_text() for t in fig.findobj(matplotlib.text.Text))
 
 
-def test_a_kelly_rerun_shows_the_alpha_it_ran(tmp_path, capsys):
-    report = KellyReport("fig03", {"alpha": 0.5}, tmp_path)
+def test_a_kelly_rerun_shows_the_alpha_it_ran(capsys):
+    report = KellyReport("fig03", {"alpha": 0.5}, None)
     table = report.parameters()
     assert table.loc["fig03", "alpha"] == 0.5 and table.loc["fig03", "overridden"] == "alpha=0.5"
     assert table.loc["fig04", "overridden"] == "-"               # rows not run keep the table's values
-    fig = report.show("fig03")
-    line = texts(fig)
+    line = texts(report.show("fig03"))
     assert r"$\alpha$ = 0.5*" in line and "(* set by this run)" in line and r"$\alpha$ = 0.2" not in line
-    assert (tmp_path / "fig03_alpha=0.5" / "fig03.png").exists() and not (tmp_path / "fig03.png").exists()
     assert "verdicts not checked" in capsys.readouterr().out
 
 
@@ -38,18 +36,21 @@ def test_a_value_we_chose_and_the_user_set_is_marked_as_theirs():
     assert "start (1, 0)†*" in line                       # y is still ours, x the run's
 
 
-def test_a_sphere_rerun_marks_its_overridden_values(tmp_path):
-    report = SphereReport("fig17", {"alpha": 3.0, "h": 0.005}, tmp_path)
-    line = texts(report.show("fig17"))
+def test_a_sphere_rerun_marks_its_overridden_values():
+    line = texts(SphereReport("fig17", {"alpha": 3.0, "h": 0.005}, None).show("fig17"))
     assert r"$\alpha$ = 3*" in line and "$h$ = 0.005*" in line
-    assert (tmp_path / "fig17_alpha=3.0_h=0.005" / "fig17.png").exists()
 
 
-def test_without_overrides_figures_go_where_make_figures_stages_them(tmp_path):
-    report = KellyReport("fig02", {}, tmp_path)
-    report.show("fig02")
-    assert (tmp_path / "fig02.png").exists()
-    assert "*" not in texts(report.show("fig02"))
+def test_a_table_run_marks_nothing():
+    assert "*" not in texts(KellyReport("fig02", {}, None).show("fig02"))
+
+
+def test_a_rerun_saves_into_a_folder_named_after_it(tmp_path):
+    """(The README's example below writes the file itself; here only where each run would write.)"""
+    assert KellyReport("fig03", {"alpha": 0.5}, tmp_path).figures_dir == tmp_path / "fig03_alpha=0.5"
+    assert SphereReport("fig17", {"alpha": 3.0, "h": 0.005}, tmp_path).figures_dir == tmp_path / "fig17_alpha=3.0_h=0.005"
+    assert KellyReport("fig02", {}, tmp_path).figures_dir == tmp_path          # a table run: make figures' folder
+    assert KellyReport("fig03", {"alpha": None}, tmp_path).figures_dir == tmp_path   # None overrides nothing
 
 
 @pytest.mark.slow
