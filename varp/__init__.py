@@ -32,6 +32,8 @@ and, shared by all of them:
     paths.py       where data/ and figures/ are
     _checks.py     input checks that name the parameter and the bad value
     warm.py        the numba loops several notebooks share, compiled once before make figures runs them
+    parameters.py  a notebook's papermill parameters checked by name (a misspelt one is refused)
+    uv_install.py  make setup's installer: uv, given the package index settings pip has
 
 Equation index: where each equation of the paper that the code implements lives.
 
