@@ -30,6 +30,12 @@ import numpy as np
 from ._checks import MAX_MAGNITUDE, finite_array, finite_real, finite_vector, nonnegative
 
 
+#: The experiment tables' columns of a target's and of the obstacles' magnitudes and lengths, the
+#: names `Source.named` refuses a bad value under.
+TARGET_COLUMNS = ("Ca_T", "la_T", "Cr_T", "lr_T")
+OBSTACLE_COLUMNS = ("Ca_O", "la_O", "Cr_O", "lr_O")
+
+
 @dataclass(frozen=True)
 class Source:
     """A virtual source of potential at `position` (eq 4): attraction (Ca, la) and repulsion (Cr, lr).
@@ -61,6 +67,19 @@ class Source:
                                    names=("Source.Ca", "Source.la", "Source.Cr", "Source.lr"))
         for name, value in zip(("Ca", "la", "Cr", "lr"), checked):
             object.__setattr__(self, name, value)
+
+    @classmethod
+    def named(cls, position, Ca=0.0, la=1.0, Cr=0.0, lr=1.0, *, names, where: str = "") -> "Source":
+        """A Source whose bad magnitude or length is refused under the caller's names (a table's
+        columns, `lr_O`, after the prefix `where`) instead of the field's (`Source.lr`).
+
+        >>> Source.named((0.0, 0.0), Cr=3.0, lr=-1.0, names=("Ca_O", "la_O", "Cr_O", "lr_O"), where="fig03: ")
+        Traceback (most recent call last):
+        ...
+        ValueError: fig03: lr_O must be > 0 where Cr_O = 3.0 is non-zero, got -1.0
+        """
+        check_magnitudes(Ca, la, Cr, lr, names, where)
+        return cls(position, Ca=Ca, la=la, Cr=Cr, lr=lr)
 
     @property
     def is_target(self) -> bool:

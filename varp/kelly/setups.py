@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 from .._checks import nonnegative
 from ..paths import DATA
-from ..potentials import Source, check_magnitudes
+from ..potentials import OBSTACLE_COLUMNS, TARGET_COLUMNS, Source
 from ..tables import pick, read_table, spread, with_overrides
 from . import model
 
@@ -90,20 +90,16 @@ def kelly_setup(experiment: str, overrides: dict | None = None, path=KELLY_TABLE
     row = pick(kelly_rows(path) if rows is None else rows, experiment, path)
     row, applied = with_overrides(row, KELLY_SCHEMA, overrides or {}, experiment)
     where = f"{path} (experiment {experiment})"
-    # checked under the names the user types (a Source would name its own fields: Source.lr, ...)
-    check_magnitudes(row["Ca_T"], row["la_T"], row["Cr_T"], row["lr_T"], ("Ca_T", "la_T", "Cr_T", "lr_T"),
-                     f"{where}: ")
-    target = Source((row["target_x"], row["target_y"]), Ca=row["Ca_T"], la=row["la_T"],
-                    Cr=row["Cr_T"], lr=row["lr_T"])
+    # each Source checked under the names the user types (lr_O, not Source.lr)
+    target = Source.named((row["target_x"], row["target_y"]), Ca=row["Ca_T"], la=row["la_T"], Cr=row["Cr_T"],
+                          lr=row["lr_T"], names=TARGET_COLUMNS, where=f"{where}: ")
     n = len(row["obstacles_x"])
     if len(row["obstacles_y"]) != n:
         raise ValueError(f"{where}: obstacles_x has {n} values but obstacles_y has "
                          f"{len(row['obstacles_y'])}")
     Cr = spread(row["Cr_O"], n, "Cr_O", where) if n else ()
     lr = spread(row["lr_O"], n, "lr_O", where) if n else ()
-    for c, length in zip(Cr, lr):
-        check_magnitudes(0.0, 1.0, c, length, ("Ca_O", "la_O", "Cr_O", "lr_O"), f"{where}: ")
-    obstacles = tuple(Source((x, y), Cr=c, lr=length)
+    obstacles = tuple(Source.named((x, y), Cr=c, lr=length, names=OBSTACLE_COLUMNS, where=f"{where}: ")
                       for x, y, c, length in zip(row["obstacles_x"], row["obstacles_y"], Cr, lr))
     robot = model.KELLY.with_(mu=nonnegative("beta", row["beta"]), psi=nonnegative("psi", row["psi"]))
     setup = KellySetup(experiment=experiment, row=row, target=target, obstacles=obstacles,

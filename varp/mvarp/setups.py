@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 from ..manifolds import Sphere, aimed_velocity, latlon_to_point
 from ..paths import DATA
-from ..potentials import Source, check_magnitudes
+from ..potentials import OBSTACLE_COLUMNS, TARGET_COLUMNS, Source
 from ..tables import pick, read_table, spread, with_overrides
 from . import model
 
@@ -92,10 +92,9 @@ def sphere_setup(panel: str, overrides: dict | None = None, path=SPHERE_TABLE,
     where = f"{path} (panel {panel})"
     S2 = Sphere(2)
     q = latlon_to_point(row["target_lat"], row["target_lon"])
-    # checked under the names the user types (a Source would name its own fields: Source.lr, ...)
-    check_magnitudes(row["Ca_T"], row["la_T"], row["Cr_T"], row["lr_T"], ("Ca_T", "la_T", "Cr_T", "lr_T"),
-                     f"{where}: ")
-    target = Source(tuple(q), Ca=row["Ca_T"], la=row["la_T"], Cr=row["Cr_T"], lr=row["lr_T"])
+    # each Source checked under the names the user types (lr_O, not Source.lr)
+    target = Source.named(tuple(q), Ca=row["Ca_T"], la=row["la_T"], Cr=row["Cr_T"], lr=row["lr_T"],
+                          names=TARGET_COLUMNS, where=f"{where}: ")
     n = len(row["obstacle_lat"])
     if len(row["obstacle_lon"]) != n:
         raise ValueError(f"{where}: obstacle_lat has {n} values but obstacle_lon has "
@@ -103,9 +102,8 @@ def sphere_setup(panel: str, overrides: dict | None = None, path=SPHERE_TABLE,
     Ca = spread(row["Ca_O"] or (0.0,), n, "Ca_O", where) if n else ()
     Cr = spread(row["Cr_O"], n, "Cr_O", where) if n else ()
     lr = spread(row["lr_O"], n, "lr_O", where) if n else ()
-    for ca, c, length in zip(Ca, Cr, lr):
-        check_magnitudes(ca, 1.0, c, length, ("Ca_O", "la_O", "Cr_O", "lr_O"), f"{where}: ")
-    obstacles = tuple(Source(tuple(latlon_to_point(a, b)), Ca=ca, la=1.0, Cr=c, lr=length)
+    obstacles = tuple(Source.named(tuple(latlon_to_point(a, b)), Ca=ca, la=1.0, Cr=c, lr=length,
+                                   names=OBSTACLE_COLUMNS, where=f"{where}: ")
                       for a, b, ca, c, length in zip(row["obstacle_lat"], row["obstacle_lon"], Ca, Cr, lr))
     x0 = latlon_to_point(row["x0_lat"], row["x0_lon"])
     try:
