@@ -100,6 +100,18 @@ OVERRIDDEN_MARK = "*"
 OVERRIDDEN_NOTE = "(* set by this run)"
 
 
+def marks(row: dict, *columns) -> str:
+    """The marks of a value a caption shows from `columns` of a row: † if we chose one of them, * if
+    the run's override set one.
+
+    >>> marks({"chosen": ("start_y",), "overridden": ("start_x",)}, "start_x", "start_y"), marks({}, "h")
+    ('†*', '')
+    """
+    chosen = set(columns) & set(row.get("chosen", ()))
+    overridden = set(columns) & set(row.get("overridden", ()))
+    return ("†" if chosen else "") + (OVERRIDDEN_MARK if overridden else "")
+
+
 def parameter_text(name: str, value, chosen: bool = False, unit: str = "", overridden: bool = False) -> str:
     """'$\\alpha$ = 0.2', in the paper's symbol, with its unit, a dagger if we chose it, and a star
     if the run's override set it."""

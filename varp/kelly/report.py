@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from ..claims import ClaimsReport, claims_for, evaluate, references, support_table
-from ..figures import OVERRIDDEN_MARK, OVERRIDDEN_NOTE, caption_line, parameter_text, radians_text, symbols
+from ..figures import OVERRIDDEN_NOTE, caption_line, marks, parameter_text, radians_text, symbols
 from ..io import save_paper_figure
 from ..paths import DATA
 from ..tables import pick
@@ -109,18 +109,12 @@ def caption_parameters(row: dict) -> str:
     names += ["Cr_O", "lr_O"] if row["Cr_O"] else []
     names += [n for n in ("h", "psi") if n in row.get("overridden", ())]    # shown only when a run sets them
     text = caption_line(row, names + ["t_final"], {"beta": "kg/s", "t_final": "s", "psi": "kg m²/s", "h": "s"})
-    chosen, overridden = set(row["chosen"]), set(row.get("overridden", ()))
-
-    def mark(*columns):
-        return ("†" if set(columns) & chosen else "") + (OVERRIDDEN_MARK if set(columns) & overridden else "")
-
-    text += ", " + parameter_text("theta0", radians_text(row["theta0_deg"]), "theta0_deg" in chosen, "rad",
-                                  "theta0_deg" in overridden)
-    text += f"; start ({row['start_x']:g}, {row['start_y']:g}){mark('start_x', 'start_y')}"
-    text += f", target ({row['target_x']:g}, {row['target_y']:g}){mark('target_x', 'target_y')}"
-    if row["Cr_O"] and {"obstacles_x", "obstacles_y"} & (chosen | overridden):
-        text += f", obstacles' places{mark('obstacles_x', 'obstacles_y')}"
-    if overridden:
+    text += f", {parameter_text('theta0', radians_text(row['theta0_deg']), unit='rad')}{marks(row, 'theta0_deg')}"
+    text += f"; start ({row['start_x']:g}, {row['start_y']:g}){marks(row, 'start_x', 'start_y')}"
+    text += f", target ({row['target_x']:g}, {row['target_y']:g}){marks(row, 'target_x', 'target_y')}"
+    if row["Cr_O"] and marks(row, "obstacles_x", "obstacles_y"):
+        text += f", obstacles' places{marks(row, 'obstacles_x', 'obstacles_y')}"
+    if row.get("overridden"):
         text += " " + OVERRIDDEN_NOTE
     return text
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import pandas as pd
 
 from .. import claims as C
-from ..figures import OVERRIDDEN_MARK, OVERRIDDEN_NOTE, caption_line
+from ..figures import OVERRIDDEN_NOTE, caption_line, marks
 from ..io import save_paper_figure
 from ..paths import DATA
 from .figures import sphere_figure
@@ -126,17 +126,14 @@ def panel_title(panel: str, row: dict) -> str:
     $C_r^O$ = 2, $\\ell_r^O$ = 0.07, three obstacles†
     """
     head = f"({panel[-1]}) " if figure_of(panel) != panel else ""    # fig20b, not fig17_core
-    overridden = set(row.get("overridden", ()))
+    overridden = row.get("overridden", ())
     shown = ["alpha", "Ca_T", "la_T", "Cr_T", "lr_T"] + [n for n in ("mu", "h") if n in overridden]
     text = head + caption_line(row, shown)
-    text += f", {row['steps']} steps" + ("†" if "steps" in row["chosen"] else "") \
-        + (OVERRIDDEN_MARK if "steps" in overridden else "")
+    text += f", {row['steps']} steps" + marks(row, "steps")
     n = len(row["obstacle_lat"])
     if n:
-        mark = "†" if {"obstacle_lat", "obstacle_lon"} & set(row["chosen"]) else ""
-        mark += OVERRIDDEN_MARK if {"obstacle_lat", "obstacle_lon"} & overridden else ""
         text += "\n" + caption_line(row, ["Cr_O", "lr_O"]) + f", {NUMBERS.get(n, n)} obstacle"
-        text += ("s" if n > 1 else "") + mark
+        text += ("s" if n > 1 else "") + marks(row, "obstacle_lat", "obstacle_lon")
     if overridden:
         text += " " + OVERRIDDEN_NOTE
     return text
