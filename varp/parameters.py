@@ -65,7 +65,10 @@ def unknown_parameters(history) -> list:
     >>> unknown_parameters(["", "alpha = None"])      # nothing injected: nothing to check
     []
     """
-    declared, injected = declared_and_injected(history)
+    return _unknown(*declared_and_injected(history))
+
+
+def _unknown(declared, injected) -> list:
     return [(name, difflib.get_close_matches(name, declared, n=3, cutoff=0.6))
             for name in injected if name not in declared]
 
@@ -78,10 +81,10 @@ def refuse_unknown_parameters(history) -> None:
     ...
     ValueError: unknown parameter 'alpah' (did you mean 'alpha'?): this notebook's parameters are alpha, h
     """
-    unknown = unknown_parameters(history)
+    declared, injected = declared_and_injected(history)
+    unknown = _unknown(declared, injected)
     if not unknown:
         return
-    declared, _ = declared_and_injected(history)
     parts = [f"{name!r}" + (f" (did you mean {' or '.join(repr(c) for c in close)}?)" if close else "")
              for name, close in unknown]
     noun = "parameter" if len(parts) == 1 else "parameters"

@@ -145,12 +145,17 @@ def source_sliders(setup) -> tuple[dict, dict]:
     return columns, {"alpha": setup.alpha, "Ca": setup.target.Ca, "la": setup.target.la, "Cr": Cr0, "lr": lr0}
 
 
+def _kernel():
+    """The Jupyter kernel this code runs in, or None (a script, a terminal, plain IPython)."""
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None else None
+    return getattr(shell, "kernel", None)
+
+
 def in_notebook() -> bool:
     """Whether this runs in a Jupyter kernel (a notebook, papermill, nbval), where `display` draws a
     figure inline, rather than in a script or a terminal, where it would print `Figure(1100x440)`."""
-    ipython = sys.modules.get("IPython")
-    shell = ipython.get_ipython() if ipython is not None else None
-    return getattr(shell, "kernel", None) is not None
+    return _kernel() is not None
 
 
 def interactive() -> bool:
@@ -159,10 +164,7 @@ def interactive() -> bool:
     nbconvert and nbval run kernels with stdin off; their stored outputs must be the static figure."""
     if os.environ.get("VARP_BATCH"):
         return False
-    ipython = sys.modules.get("IPython")
-    shell = ipython.get_ipython() if ipython is not None else None
-    kernel = getattr(shell, "kernel", None)
-    return bool(getattr(kernel, "_allow_stdin", False))
+    return bool(getattr(_kernel(), "_allow_stdin", False))
 
 
 def png(fig, dpi: int = WIDGET_DPI) -> bytes:
