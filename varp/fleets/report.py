@@ -9,13 +9,11 @@ formation the paper leaves unstated (`support`).
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pandas as pd
 
 from .. import claims as C
 from .._checks import whole_number
-from ..io import save_figure
+from ..io import save_into
 from ..paths import DATA
 from ..studies.support import support
 from .figures import fleet_figure, sphere_fleet_figure
@@ -40,8 +38,7 @@ def show_sphere_fleet(experiment: str = "sphere_fleet", figures_dir=None):
     claims = C.read_claims(SPHERE_FLEET_CLAIMS, "sphere_fleet")
     keep = C.kind_of(C.read_kinds(), "keeps_apart", "sphere_fleet")["threshold"] * setup.row["lr_pair"]
     fig = sphere_fleet_figure(run, setup, f"{setup.row['label']} ({experiment})", keep)
-    if figures_dir is not None:
-        save_figure(fig, Path(figures_dir) / f"{experiment}.png")
+    save_into(figures_dir, f"{experiment}.png", fig)
     table = C.evaluate(C.claims_for(claims, experiment), {experiment: sphere_metrics(run, setup)})
     print(C.report(table))
     C.check(table)
@@ -74,8 +71,7 @@ class FleetReport(C.ClaimsReport):
             print(f"{exp}: not selected in this run")
             return None
         fig = fleet_figure(self.run(exp), self.setup(exp), f"{self.rows[exp]['label']} ({exp})", self.safety)
-        if self.figures_dir is not None:
-            save_figure(fig, self.figures_dir / f"{exp}.png")
+        save_into(self.figures_dir, f"{exp}.png", fig)
         if C.claims_for(self.claims, exp):
             self.judge(self.claims_table(exp))
         return fig

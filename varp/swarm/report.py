@@ -23,7 +23,7 @@ import pandas as pd
 from .. import claims
 from .._checks import flag, folder, positive_int
 from ..batch import run_threads
-from ..io import save_figure
+from ..io import save_into
 from ..paths import DATA, FIGURES
 from ..studies.adaptive import refine
 from .metrics import (
@@ -313,9 +313,7 @@ class SwarmReport:
 
     def save(self, fig, name: str):
         """Save a figure under `figures_dir` (when set); returns it, so the notebook shows it."""
-        if self.figures_dir is not None:
-            save_figure(fig, self.figures_dir / name)
-        return fig
+        return save_into(self.figures_dir, name, fig)
 
     def judge(self) -> pd.DataFrame:
         """Print the claims table; hold it to the recorded verdicts unless parameters were changed.
