@@ -21,7 +21,7 @@ magnitudes instead. Each claim gets the share of draws in which it holds and a W
 
 >>> priors = read_priors("sphere")
 >>> sorted(draw_values(priors, 0))[:3]
-['aim0_deg', 'barrier_spacing', 'mu']
+['Cr_T_scale', 'aim0_deg', 'alpha_scale']
 """
 
 from __future__ import annotations
