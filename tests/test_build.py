@@ -218,7 +218,8 @@ def test_the_batches_make_every_figure_once():
     assert len(made) == len(set(made))
     committed = {str(p.relative_to(ROOT)) for p in (ROOT / "figures").iterdir()}
     assert {f for f in made if f.startswith("figures/")} == committed
-    assert {f for f in made if f.startswith("data/")} == {"data/claim_support.csv", "data/claim_robustness.csv"}
+    assert {f for f in made if f.startswith("data/")} == {"data/claim_support.csv", "data/claim_drivers.csv",
+                                                          "data/claim_robustness.csv"}
 
 
 # Ctrl-C for every batch; a SIGTERM (what a CI runner's cancel sends) for one batch of each kind.

@@ -23,7 +23,7 @@ TABLES = {"kelly": DATA / "kelly_claims.csv", "sphere": DATA / "sphere_claims.cs
           "sphere_fleet": DATA / "sphere_fleet_claims.csv", "so3": DATA / "attitude_claims.csv",
           "energy": DATA / "energy_claims.csv"}
 #: Tables whose model is also another table's (read with that model's kinds).
-MORE_TABLES = [("kelly", DATA / "corridor_claims.csv")]
+MORE_TABLES = [("kelly", DATA / "corridor_claims.csv"), ("numerics", DATA / "numerics_claims.csv")]
 ALL_TABLES = [*TABLES.items(), *MORE_TABLES]
 
 
@@ -51,17 +51,20 @@ def test_kinds_are_few_and_every_kind_is_used():
 
 def test_comparative_kinds_need_a_reference_and_absolute_ones_refuse_it(tmp_path):
     bad = tmp_path / "claims.csv"
-    bad.write_text("experiment,claim,kind,reference,expected,why\nfig04,x,quicker_than,,holds,y\n")
+    bad.write_text("experiment,claim,kind,reference,source,expected,why\nfig04,x,quicker_than,,stated,holds,y\n")
     with pytest.raises(ValueError, match="needs a reference"):
         C.read_claims(bad, "kelly")
-    bad.write_text("experiment,claim,kind,reference,expected,why\nfig02,x,reaches,fig03,holds,y\n")
+    bad.write_text("experiment,claim,kind,reference,source,expected,why\nfig02,x,reaches,fig03,stated,holds,y\n")
     with pytest.raises(ValueError, match="takes no reference"):
         C.read_claims(bad, "kelly")
-    bad.write_text("experiment,claim,kind,reference,expected,why\nfig02,x,arrives,,holds,y\n")
+    bad.write_text("experiment,claim,kind,reference,source,expected,why\nfig02,x,arrives,,stated,holds,y\n")
     with pytest.raises(ValueError, match="kind 'arrives' is not defined for model 'kelly'"):
         C.read_claims(bad, "kelly")
-    bad.write_text("experiment,claim,kind,reference,expected,why\nfig02,x,reaches,,maybe,y\n")
+    bad.write_text("experiment,claim,kind,reference,source,expected,why\nfig02,x,reaches,,stated,maybe,y\n")
     with pytest.raises(ValueError, match="'maybe' is not one of"):
+        C.read_claims(bad, "kelly")
+    bad.write_text("experiment,claim,kind,reference,source,expected,why\nfig02,x,reaches,,heard,holds,y\n")
+    with pytest.raises(ValueError, match="column 'source': 'heard' is not one of"):
         C.read_claims(bad, "kelly")
 
 
@@ -111,7 +114,12 @@ def test_comparisons_are_judged_on_the_ratio_with_the_margin():
     assert table["verdict"].tolist() == ["holds"]
     table = C.evaluate(claims[:1], {"a": {"max_path_offset": 2.0}, "b": {"max_path_offset": 3.08}})
     assert table["verdict"].tolist() == ["fails"]
+    # an undefined reference leaves the comparison undecided; an undefined value of its own fails
     table = C.evaluate(claims[:1], {"a": {"max_path_offset": 2.0}, "b": {"max_path_offset": math.nan}})
+    assert table["verdict"].tolist() == ["inconclusive"]
+    table = C.evaluate(claims[:1], {"a": {"max_path_offset": math.nan}, "b": {"max_path_offset": 3.08}})
+    assert table["verdict"].tolist() == ["fails"]
+    table = C.evaluate(claims[:1], {"a": {"max_path_offset": math.nan}, "b": {"max_path_offset": math.nan}})
     assert table["verdict"].tolist() == ["fails"]
 
 

@@ -29,7 +29,7 @@ def sphere():
 def test_a_kelly_slider_redraws_the_run_of_varps_simulate(kelly):
     kelly.draw()
     before = kelly.canvas.path.get_xydata().copy()
-    kelly.draw(alpha=0.7, la=8.0)
+    kelly.draw(alpha=0.7, la_T=8.0)
     c = kelly.canvas
     after = c.path.get_xydata()
     assert after.shape == before.shape and not np.allclose(after, before)
@@ -37,14 +37,14 @@ def test_a_kelly_slider_redraws_the_run_of_varps_simulate(kelly):
     np.testing.assert_allclose(after, run[["x", "y"]].to_numpy(), rtol=0, atol=1e-12)
     np.testing.assert_allclose(c.FR.get_ydata(), run["FR"], rtol=0, atol=1e-12)
     np.testing.assert_allclose(c.FL.get_ydata(), run["FL"], rtol=0, atol=1e-12)
-    assert "alpha = 0.7, la = 8" in c.title.get_text()
+    assert "alpha = 0.7, la_T = 8" in c.title.get_text()
 
 
 def test_the_kelly_repulsion_and_start_sliders_reach_the_obstacles_and_the_start(kelly):
-    setup, _ = kelly.run(Cr=1.5, lr=2.0, start_x=3.0, start_y=-1.0)
+    setup, _ = kelly.run(Cr_O=1.5, lr_O=2.0, start_x=3.0, start_y=-1.0)
     assert [(o.Cr, o.lr) for o in setup.obstacles] == [(1.5, 2.0)]
     assert setup.start == (3.0, -1.0)
-    kelly.draw(lr=2.0, start_x=3.0, start_y=-1.0)
+    kelly.draw(lr_O=2.0, start_x=3.0, start_y=-1.0)
     assert kelly.canvas.start.get_xydata().tolist() == [[3.0, -1.0]]
     assert [c.get_radius() for c in kelly.canvas.ranges] == [2.0]
 
@@ -52,7 +52,7 @@ def test_the_kelly_repulsion_and_start_sliders_reach_the_obstacles_and_the_start
 def test_a_sphere_slider_redraws_the_run_of_varps_simulate(sphere):
     sphere.draw()
     before = sphere.canvas.to_target.get_ydata().copy()
-    sphere.draw(alpha=1.0, Cr=0.5)
+    sphere.draw(alpha=1.0, Cr_O=0.5)
     setup, _ = sphere.last
     after = sphere.canvas.to_target.get_ydata()
     assert not np.allclose(after, before)
@@ -68,18 +68,18 @@ def test_a_sphere_slider_redraws_the_run_of_varps_simulate(sphere):
 
 
 def test_the_start_sliders_move_the_sphere_start(sphere):
-    setup, _ = sphere.run(start_lat=10.0, start_lon=-20.0)
+    setup, _ = sphere.run(x0_lat=10.0, x0_lon=-20.0)
     lat = np.degrees(np.arcsin(setup.x0[2]))
     lon = np.degrees(np.arctan2(setup.x0[1], setup.x0[0]))
     assert (round(lat, 9), round(lon, 9)) == (10.0, -20.0)
 
 
 @pytest.mark.parametrize("make, bad, message", [
-    (lambda: KellyExplorer("fig03", t_final=20.0), {"la": 0.0},
-     "la (ℓ_a, the target's attractive range, m) must be > 0, got 0.0"),
+    (lambda: KellyExplorer("fig03", t_final=20.0), {"la_T": 0.0},
+     "la_T (ℓ_a, the target's attractive range, m) must be > 0, got 0.0"),
     (lambda: KellyExplorer("fig03", t_final=20.0), {"start_x": 10.0, "start_y": 8.0}, "obstacle"),
-    (lambda: SphereExplorer("fig17", steps=100), {"lr": -0.1}, "lr (ℓ_r, the repulsive range, rad) must be > 0"),
-    (lambda: SphereExplorer("fig17", steps=100), {"start_lat": 0.0, "start_lon": 45.0}, "target"),
+    (lambda: SphereExplorer("fig17", steps=100), {"lr_O": -0.1}, "lr_O (ℓ_r, the repulsive range, rad) must be > 0"),
+    (lambda: SphereExplorer("fig17", steps=100), {"x0_lat": 0.0, "x0_lon": 45.0}, "target"),
 ])
 def test_a_value_varp_refuses_is_its_message_in_the_panel_and_the_figure_stays(make, bad, message):
     explorer = make()
@@ -133,3 +133,17 @@ def test_explorers_in_a_script_return_the_figure_and_show_says_how(capsys):
     assert isinstance(fig, matplotlib.figure.Figure)
     assert any("alpha = 0.4" in t.get_text() for t in fig.texts + [a.title for a in fig.axes]) or \
         "alpha = 0.4" in (fig._suptitle.get_text() if fig._suptitle else "")
+
+
+def test_the_sliders_are_named_as_the_papermill_parameters():
+    """A slider and the notebook's parameter (a column of the table) have one name."""
+    from varp.kelly.setups import KELLY_SCHEMA
+    from varp.mvarp.setups import SPHERE_SCHEMA
+
+    kelly = KellyExplorer("fig03", t_final=20.0)
+    assert [s.name for s in kelly.sliders] == ["alpha", "Ca_T", "la_T", "Cr_O", "lr_O", "start_x", "start_y"]
+    assert [s.name for s in KellyExplorer("fig02", t_final=20.0).sliders][3:5] == ["Cr_T", "lr_T"]   # no obstacle
+    sphere = SphereExplorer("fig17", steps=100)
+    assert [s.name for s in sphere.sliders] == ["alpha", "Ca_T", "la_T", "Cr_O", "lr_O", "x0_lat", "x0_lon"]
+    assert {s.name for s in kelly.sliders} <= set(KELLY_SCHEMA)
+    assert {s.name for s in sphere.sliders} <= set(SPHERE_SCHEMA)

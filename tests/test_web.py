@@ -51,7 +51,8 @@ def test_claims_page_lists_every_claim_with_its_support():
     page = pages.claims_page(records)
     assert page.count("<tr id=\"claim-") == len(records) == len({r["id"] for r in records})
     support = pages.read_rows(DATA / "claim_support.csv")
-    assert sum(1 for r in records if r["support"]) == len(support)
+    assert sum(1 for r in records if r["support"]) == len({(r["experiment"], r["claim"]) for r in support})
+    assert all(r["support"].startswith("narrow ") and "; broad " in r["support"] for r in records if r["support"])
     assert 'id="claims-filter"' in page and 'class="claims-table sortable"' in page
 
 

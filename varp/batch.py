@@ -90,6 +90,23 @@ def show_progress(progress=None) -> bool:
     return shell is not None and hasattr(shell, "kernel")
 
 
+def check_scheduler(scheduler):
+    """A Dask scheduler's address as a notebook's `scheduler` parameter takes it: None (run here) or
+    text such as "tcp://10.0.0.5:8786", checked before anything runs."""
+    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
+        raise ValueError(f"scheduler must be the address of a Dask scheduler (text) or None, got {scheduler!r}")
+    return scheduler
+
+
+def dask_client(scheduler):
+    """None for no scheduler, else a `dask.distributed.Client` of the scheduler at that address."""
+    if check_scheduler(scheduler) is None:
+        return None
+    from distributed import Client
+
+    return Client(scheduler)
+
+
 def map_tasks(fn, tasks: list, *, client=None, workers: int = 2, progress: bool | None = None,
               sizes: list | None = None, label: str = "tasks", unit: str = "task", threads: bool = False) -> list:
     """[fn(*t) for t in tasks], run on this process (workers=1), a local process pool, local threads

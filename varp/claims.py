@@ -14,22 +14,22 @@ the threshold at which it would flip; `check` asserts that every verdict is the 
 change of code or data that flips a verdict cannot pass unseen. A claim that does not reproduce stays
 in the table: it is reported, not dropped.
 
-`ClaimsReport` is what notebooks 03 and 04 share: the experiments of a data table, each run once,
-turned into metrics and judged against its claims table. A part's `report.py` says how to build a
-set-up from a row (`build_setup`) and how to turn a run into metrics (`compute_metrics`).
+Each claim is also judged under its kind's other fair readings (`data/claim_readings.csv`): a claim
+is robust when they all give its verdict, reading-dependent otherwise. Its `source` says whether the
+paper states it, implies it, or it is ours (a variant, a control, a study beyond the paper).
+
+`ClaimsReport` (varp/reports.py, re-exported here) is what notebooks 03 and 04 share.
 """
 
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 
 import pandas as pd
 
-from ._checks import folder
-from .paths import DATA, FIGURES, SETTINGS
-from .tables import read_rows, read_settings
+from .paths import DATA
+from .tables import read_rows
 
 OPS = {
     "<": lambda v, t: v < t,
@@ -42,8 +42,13 @@ OPS = {
 CLASSES = ("absolute", "comparative", "construction")
 VERDICTS = ("holds", "fails", "inconclusive")
 KIND_COLUMNS = ("kind", "model", "class", "metric", "op", "threshold", "margin", "why")
-CLAIM_COLUMNS = ("experiment", "claim", "kind", "reference", "expected", "why")
+READING_COLUMNS = ("kind", "model", "reading", "class", "metric", "op", "threshold", "margin", "why")
+CLAIM_COLUMNS = ("experiment", "claim", "kind", "reference", "source", "expected", "why")
+#: Where a claim comes from: a sentence of the paper (quoted in `why`), what a figure shows but the
+#: text does not say, or ours (a variant, a control, a study beyond the paper).
+SOURCES = ("stated", "implied", "ours")
 KINDS = DATA / "claim_kinds.csv"
+READINGS = DATA / "claim_readings.csv"
 
 
 def _rows(path: Path, columns) -> list[tuple[str, dict]]:
@@ -51,42 +56,67 @@ def _rows(path: Path, columns) -> list[tuple[str, dict]]:
     return [(f"{path}, row {n}", row) for n, row in enumerate(read_rows(path, columns), start=2)]
 
 
-def read_kinds(path=KINDS) -> dict:
-    """The claim kinds, {(kind, model): definition}: one metric, operator, threshold and margin each.
+def _definition(where: str, raw: dict, columns) -> dict:
+    """One measurement of a kind (its primary definition or a reading), checked: a metric, an
+    operator, a threshold (two numbers for 'in') and a margin in [0, 1) (0 for '==' and 'in')."""
+    for col in columns:
+        if not raw[col]:
+            raise ValueError(f"{where}, column {col!r}: missing value")
+    op = raw["op"]
+    if op not in OPS:
+        raise ValueError(f"{where}, column 'op': {op!r} is not one of {list(OPS)}")
+    if raw["class"] not in CLASSES:
+        raise ValueError(f"{where}, column 'class': {raw['class']!r} is not one of {list(CLASSES)}")
+    try:
+        numbers = [float(x) for x in raw["threshold"].split()]
+        margin = float(raw["margin"])
+    except ValueError:
+        raise ValueError(f"{where}: threshold {raw['threshold']!r} and margin {raw['margin']!r} "
+                         "must be numbers") from None
+    if len(numbers) != (2 if op == "in" else 1):
+        raise ValueError(f"{where}, column 'threshold': {op!r} takes "
+                         f"{2 if op == 'in' else 1} number(s), got {raw['threshold']!r}")
+    if not 0.0 <= margin < 1.0 or (op in ("==", "in") and margin):
+        raise ValueError(f"{where}, column 'margin': must be in [0, 1), and 0 for '==' and 'in', "
+                         f"got {margin!r}")
+    return dict(kind=raw["kind"], model=raw["model"], cls=raw["class"], metric=raw["metric"], op=op,
+                threshold=tuple(numbers) if op == "in" else numbers[0], margin=margin, why=raw["why"])
+
+
+def read_kinds(path=KINDS, readings=READINGS) -> dict:
+    """The claim kinds, {(kind, model): definition}: one metric, operator, threshold and margin each,
+    and `readings`, the kind's other fair readings of `data/claim_readings.csv` (a list, maybe empty).
 
     >>> kinds = read_kinds()
     >>> kinds[("reaches", "sphere")]["threshold"], kinds[("reaches", "kelly")]["threshold"]
     (0.1, 0.5)
+    >>> [r["reading"] for r in kinds[("straight", "kelly")]["readings"]]
+    ['five-degrees', 'twenty-degrees']
     """
     path = Path(path)
     out = {}
     for where, raw in _rows(path, KIND_COLUMNS):
-        for col in KIND_COLUMNS:
-            if not raw[col]:
-                raise ValueError(f"{where}, column {col!r}: missing value")
-        op = raw["op"]
-        if op not in OPS:
-            raise ValueError(f"{where}, column 'op': {op!r} is not one of {list(OPS)}")
-        if raw["class"] not in CLASSES:
-            raise ValueError(f"{where}, column 'class': {raw['class']!r} is not one of {list(CLASSES)}")
-        try:
-            numbers = [float(x) for x in raw["threshold"].split()]
-            margin = float(raw["margin"])
-        except ValueError:
-            raise ValueError(f"{where}: threshold {raw['threshold']!r} and margin {raw['margin']!r} "
-                             "must be numbers") from None
-        if len(numbers) != (2 if op == "in" else 1):
-            raise ValueError(f"{where}, column 'threshold': {op!r} takes "
-                             f"{2 if op == 'in' else 1} number(s), got {raw['threshold']!r}")
-        if not 0.0 <= margin < 1.0 or (op in ("==", "in") and margin):
-            raise ValueError(f"{where}, column 'margin': must be in [0, 1), and 0 for '==' and 'in', "
-                             f"got {margin!r}")
         key = (raw["kind"], raw["model"])
         if key in out:
             raise ValueError(f"{where}: kind {raw['kind']!r} defined twice for model {raw['model']!r}")
-        out[key] = dict(kind=raw["kind"], model=raw["model"], cls=raw["class"], metric=raw["metric"],
-                        op=op, threshold=tuple(numbers) if op == "in" else numbers[0],
-                        margin=margin, why=raw["why"])
+        out[key] = _definition(where, raw, KIND_COLUMNS)
+        out[key].update(history=raw.get("history", ""), readings=[])
+    if readings is None:
+        return out
+    readings = Path(readings)
+    for where, raw in _rows(readings, READING_COLUMNS):
+        key = (raw["kind"], raw["model"])
+        if key not in out:
+            raise ValueError(f"{where}: reading {raw['reading']!r} of kind {raw['kind']!r}, which "
+                             f"{path.name} does not define for model {raw['model']!r}")
+        reading = _definition(where, raw, READING_COLUMNS)
+        reading["reading"] = raw["reading"]
+        if any(r["reading"] == raw["reading"] for r in out[key]["readings"]):
+            raise ValueError(f"{where}: reading {raw['reading']!r} of {raw['kind']!r} given twice")
+        if (reading["cls"] == "absolute") != (out[key]["cls"] == "absolute") and out[key]["cls"] == "absolute":
+            raise ValueError(f"{where}: kind {raw['kind']!r} is absolute, so its claims have no reference "
+                             f"for the {reading['cls']} reading {raw['reading']!r}")
+        out[key]["readings"].append(reading)
     return out
 
 
@@ -110,7 +140,9 @@ def read_claims(path, model: str, kinds: dict | None = None) -> list[dict]:
     """Read a claims table, each row taking its kind's definition; errors name the file, row, column.
 
     A row's `kind` is a kind of `data/claim_kinds.csv`, or "not <kind>" for the paper's negation of
-    the same statement (the same metric and threshold; the verdict is swapped).
+    the same statement (the same metric and threshold; the verdict is swapped). Its `source` is one of
+    `SOURCES`. Each claim carries its kind's `readings` (data/claim_readings.csv), judged beside the
+    kind's own definition.
     """
     path = Path(path)
     kinds = read_kinds() if kinds is None else kinds
@@ -133,10 +165,17 @@ def read_claims(path, model: str, kinds: dict | None = None) -> list[dict]:
                              f"(got {raw['reference']!r})")
         if raw["expected"] not in VERDICTS:
             raise ValueError(f"{where}, column 'expected': {raw['expected']!r} is not one of {list(VERDICTS)}")
+        if raw["source"] not in SOURCES:
+            raise ValueError(f"{where}, column 'source': {raw['source']!r} is not one of {list(SOURCES)}")
+        agreed = raw.get("agreement", "")
+        if agreed and agreed != "robust" and not agreed.startswith("reading-dependent: "):
+            raise ValueError(f"{where}, column 'agreement': {agreed!r} is not 'robust' or "
+                             "'reading-dependent: <readings>'")
         out.append(dict(experiment=raw["experiment"], claim=raw["claim"], kind=raw["kind"],
                         negated=negated, cls=kind["cls"], metric=kind["metric"], op=kind["op"],
-                        threshold=kind["threshold"], margin=kind["margin"],
-                        reference=raw["reference"], expected=raw["expected"], why=raw["why"]))
+                        threshold=kind["threshold"], margin=kind["margin"], readings=kind["readings"],
+                        reference=raw["reference"], source=raw["source"], expected=raw["expected"],
+                        expected_agreement=agreed or None, why=raw["why"]))
     return out
 
 
@@ -154,15 +193,23 @@ def metrics_read(claims: list[dict], experiments) -> dict:
     """{experiment: the metrics the claims read of it}, for each of `experiments` in order: a claim
     reads its metric of its experiment and, if comparative, of its reference.
 
-    >>> metrics_read([dict(experiment="a", metric="m", reference="b")], ["a", "b"])
+    >>> metrics_read([dict(experiment="a", metric="m", reference="b", cls="comparative", op="<",
+    ...                    threshold=1.0, margin=0.0)], ["a", "b"])
     {'a': ['m'], 'b': ['m']}
     """
     out = {e: [] for e in experiments}
     for c in claims:
-        for e in (c["experiment"], c["reference"]):
-            if e and c["metric"] not in out[e]:
-                out[e].append(c["metric"])
+        for d in _measurements(c):
+            for e in (c["experiment"], c["reference"] if d["cls"] != "absolute" else ""):
+                if e and d["metric"] not in out[e]:
+                    out[e].append(d["metric"])
     return out
+
+
+def _measurements(c: dict) -> list[dict]:
+    """A claim's kind definition (its primary reading) and then each of its other readings."""
+    return [dict(reading="primary", cls=c["cls"], metric=c["metric"], op=c["op"], threshold=c["threshold"],
+                 margin=c["margin"]), *c.get("readings", ())]
 
 
 def sig(x, digits: int = 4):
@@ -211,14 +258,51 @@ def verdict(value: float, op: str, threshold, margin: float = 0.0, negated: bool
     return "holds" if ok != negated else "fails"
 
 
-def _rule(c: dict, ref_value) -> str:
+def _rule(c: dict, ref_value, negated: bool) -> str:
     op, t = c["op"], c["threshold"]
     text = f"in [{sig(t[0])}, {sig(t[1])}]" if op == "in" else f"{op} {sig(t)}"
-    if c["reference"]:
+    if c["cls"] != "absolute":
         text = f"ratio to {c['reference']} ({shown(ref_value)}) {text}"
     if c["margin"]:
         text += f" ±{c['margin']:.0%}"
-    return ("not " if c["negated"] else "") + text
+    return ("not " if negated else "") + text
+
+
+def judged(c: dict, d: dict, metrics: dict) -> tuple:
+    """One measurement `d` of claim `c` (its primary definition or a reading) on computed metrics:
+    (value, the reference's value or None, what is compared with the threshold, verdict).
+
+    A comparative reading compares the ratio to the reference's value. A reference whose value is
+    undefined or 0 (a reference run that never arrives) leaves the comparison undecided: inconclusive,
+    unless the claim's own value is undefined too, which fails as an absolute value does.
+    """
+    m = metrics[c["experiment"]]
+    if d["metric"] not in m:
+        raise ValueError(f"claim {c['claim']!r}: unknown metric {d['metric']!r}; known: {', '.join(sorted(m))}")
+    value = float(m[d["metric"]])
+    if d["cls"] == "absolute":
+        return value, None, value, verdict(value, d["op"], d["threshold"], d["margin"], c["negated"])
+    ref_value = float(metrics[c["reference"]][d["metric"]])
+    if not math.isfinite(ref_value) or ref_value == 0.0:
+        return value, ref_value, math.nan, "inconclusive" if math.isfinite(value) else "fails"
+    ratio = value / ref_value
+    return value, ref_value, ratio, verdict(ratio, d["op"], d["threshold"], d["margin"], c["negated"])
+
+
+def agreement(verdicts: dict) -> str:
+    """"robust" when every reading gives the primary's verdict, else "reading-dependent: " and the
+    readings that disagree.
+
+    >>> agreement({"primary": "holds", "tight": "holds"}), agreement({"primary": "holds", "tight": "fails"})
+    ('robust', 'reading-dependent: tight')
+    """
+    first = verdicts["primary"]
+    other = [r for r, v in verdicts.items() if v != first]
+    return "robust" if not other else "reading-dependent: " + ", ".join(other)
+
+
+TABLE_COLUMNS = ["experiment", "claim", "source", "kind", "cls", "metric", "value", "rule", "flips_at",
+                 "verdict", "readings", "agreement", "expected", "expected_agreement"]
 
 
 def evaluate(claims: list[dict], metrics: dict) -> pd.DataFrame:
@@ -226,35 +310,39 @@ def evaluate(claims: list[dict], metrics: dict) -> pd.DataFrame:
 
     An absolute kind compares the metric with its threshold; a comparative (or by-construction) kind
     compares the ratio of the metric to the reference experiment's with its threshold (a factor).
-    `flips_at` is the threshold at which the verdict would change: the value, or the ratio.
+    `flips_at` is the threshold at which the verdict would change: the value, or the ratio. Every
+    claim is judged under its kind's definition (`verdict`) and under each of the kind's other readings
+    (`readings`: "name: verdict (value)"); `agreement` says whether they all agree.
     """
     rows = []
     for c in claims:
-        m = metrics[c["experiment"]]
-        if c["metric"] not in m:
-            raise ValueError(f"claim {c['claim']!r}: unknown metric {c['metric']!r}; "
-                             f"known: {', '.join(sorted(m))}")
-        value = float(m[c["metric"]])
-        ref_value, judged = None, value
-        if c["reference"]:
-            ref_value = float(metrics[c["reference"]][c["metric"]])
-            judged = value / ref_value if math.isfinite(ref_value) and ref_value != 0 else math.nan
-        rows.append(dict(experiment=c["experiment"], claim=c["claim"], kind=c["kind"], cls=c["cls"],
-                         metric=c["metric"], value=shown(value), rule=_rule(c, ref_value),
-                         flips_at="-" if c["op"] in ("==", "in") else shown(judged),
-                         verdict=verdict(judged, c["op"], c["threshold"], c["margin"], c["negated"]),
-                         expected=c["expected"]))
-    return pd.DataFrame(rows, columns=["experiment", "claim", "kind", "cls", "metric", "value", "rule",
-                                       "flips_at", "verdict", "expected"])
+        found = {}
+        text = []
+        for d in _measurements(c):
+            value, ref_value, compared, v = judged(c, d, metrics)
+            found[d["reading"]] = v
+            if d["reading"] == "primary":
+                primary = dict(value=shown(value), rule=_rule({**d, "reference": c["reference"]}, ref_value,
+                                                                c["negated"]),
+                               flips_at="-" if d["op"] in ("==", "in") else shown(compared))
+            else:
+                text.append(f"{d['reading']}: {v} ({shown(compared)})")
+        rows.append(dict(experiment=c["experiment"], claim=c["claim"], source=c.get("source", "stated"),
+                         kind=c["kind"], cls=c["cls"], metric=c["metric"], **primary,
+                         verdict=found["primary"], readings="; ".join(text) or "-",
+                         agreement=agreement(found), expected=c["expected"],
+                         expected_agreement=c.get("expected_agreement")))
+    return pd.DataFrame(rows, columns=TABLE_COLUMNS)
 
 
 def report(table: pd.DataFrame) -> str:
-    """The table as plain text, a verdict column a reader can scan (by-construction rows marked)."""
+    """The table as plain text, a verdict column a reader can scan (by-construction rows marked), with
+    each claim's other readings and whether they agree."""
     out = table.copy()
     out["verdict"] = [v + (" (by construction)" if c == "construction" else "")
                       for v, c in zip(out["verdict"], out["cls"])]
-    out = out.drop(columns=["expected", "cls", "metric"]).rename(columns={"flips_at": "flips at"})
-    with pd.option_context("display.max_colwidth", 60, "display.width", 250):
+    out = out.drop(columns=["expected", "expected_agreement", "cls", "metric"]).rename(columns={"flips_at": "flips at"})
+    with pd.option_context("display.max_colwidth", 80, "display.width", 400):
         return out.to_string(index=False)
 
 
@@ -264,6 +352,19 @@ def counts(table: pd.DataFrame) -> dict:
     out = {v: int((sim["verdict"] == v).sum()) for v in VERDICTS}
     out["by construction"] = int((table["cls"] == "construction").sum())
     return out
+
+
+def counts_by_source(table: pd.DataFrame) -> pd.DataFrame:
+    """One row per source (stated, implied, ours): how many claims hold, fail, are inconclusive or hold
+    by construction, and how many of them are robust to reading. `table` has the columns source, cls,
+    verdict and agreement (a claims table, or the recorded verdicts)."""
+    rows = []
+    for source in SOURCES:
+        t = table[table["source"] == source]
+        row = dict(source=source, **counts(t), claims=len(t))
+        row["robust to reading"] = int((t["agreement"] == "robust").sum())
+        rows.append(row)
+    return pd.DataFrame(rows).set_index("source")
 
 
 def wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float]:
@@ -296,143 +397,26 @@ def support_table(held: dict) -> pd.DataFrame:
 
 
 def check(table: pd.DataFrame) -> None:
-    """Assert that every computed verdict is the one recorded in the claims table."""
-    flipped = table[table["verdict"] != table["expected"]]
-    if len(flipped):
-        lines = [f"  {r.experiment}: {r.claim!r} ({r.metric} = {r.value}, {r.rule}): "
-                 f"now {r.verdict}, recorded {r.expected}" for r in flipped.itertuples()]
+    """Assert that every computed verdict is the one recorded in the claims table, and, where the table
+    records it (column `agreement`), whether its readings agree."""
+    lines = differences(table)
+    if lines:
         raise AssertionError("verdicts differ from data/ claims table:\n" + "\n".join(lines))
 
 
-# --------------------------------------------------------------------------------------------------
-# the report base class: experiments of one table, their runs, metrics and claims
-# --------------------------------------------------------------------------------------------------
+def differences(table: pd.DataFrame) -> list[str]:
+    """Where a computed verdict, or its readings' agreement, is not the one the claims table records:
+    one line each (empty when all are)."""
+    flipped = table[table["verdict"] != table["expected"]]
+    lines = [f"  {r.experiment}: {r.claim!r} ({r.metric} = {r.value}, {r.rule}): "
+             f"now {r.verdict}, recorded {r.expected}" for r in flipped.itertuples()]
+    if "expected_agreement" in table:
+        recorded = table[table["expected_agreement"].notna()]
+        moved = recorded[recorded["agreement"] != recorded["expected_agreement"]]
+        lines += [f"  {r.experiment}: {r.claim!r}: readings now {r.agreement} ({r.readings}), recorded "
+                  f"{r.expected_agreement}" for r in moved.itertuples()]
+    return lines
 
-def run_folder(selected, overrides: dict) -> str:
-    """The folder a run with overrides writes into, named after the run: its experiments, then each
-    override as the user gave it, by name.
 
-    >>> run_folder(["fig03"], {"alpha": 0.5}), run_folder(["fig06"], {"obstacles_x": "10 11", "Cr_O": 2})
-    ('fig03_alpha=0.5', 'fig06_Cr_O=2_obstacles_x=10,11')
-    """
-    text = "_".join(selected) + "".join(f"_{k}={v}" for k, v in sorted(overrides.items()))
-    return re.sub(r"[^A-Za-z0-9._=,+-]", "-", re.sub(r"\s+", ",", text.strip()))
-
-
-class ClaimsReport:
-    """Experiments of one table, their runs, metrics and claims.
-
-    Parameters
-    ----------
-    rows : dict
-        The table's rows, {id: row}.
-    claims_path : Path
-        Its claims table.
-    model : str
-        Its rows of data/metric_settings.csv.
-    overrides : dict
-        Values replacing the table's for the selected experiments (None entries are ignored).
-    figures_dir : path or None
-        Where figures are saved (None: not saved). With overrides it must not be `figures/`.
-    method : str
-        The integrator every run uses.
-    settings_model : str, optional
-        Whose rows of data/metric_settings.csv the metrics use (default: `model`'s).
-    """
-
-    def __init__(self, rows: dict, claims_path: Path, model: str, overrides: dict | None,
-                 figures_dir, method: str, settings_model: str | None = None):
-        self.rows = rows
-        self.claims_path = claims_path
-        self.claims = read_claims(claims_path, model)
-        self.settings = read_settings(SETTINGS, settings_model or model)
-        self.method = method
-        self.overrides = {k: v for k, v in (overrides or {}).items() if v is not None}
-        self.figures_dir = Path(figures_dir) if folder("figures_dir", figures_dir) is not None else None
-        if (self.overrides and self.figures_dir is not None
-                and self.figures_dir.resolve() == FIGURES.resolve()):
-            raise ValueError("a run with overridden parameters must not write into the committed "
-                             f"figures/ folder; pass figures_dir under build/ (got {figures_dir!r})")
-        for c in self.claims:
-            if c["experiment"] not in self.rows:
-                raise ValueError(f"{claims_path}: claim about unknown experiment {c['experiment']!r}")
-        self.selected = []
-        self._setups = {}
-        self._runs = {}
-        self._metrics = {}
-
-    # -- what a subclass provides ----------------------------------------------------------------
-    def build_setup(self, exp: str, overrides: dict | None):
-        raise NotImplementedError
-
-    def compute_metrics(self, run, setup) -> dict:
-        raise NotImplementedError
-
-    def simulate(self, setup):
-        """One run of a set-up: its own `simulate()` (the model) unless a subclass has a faster twin."""
-        return setup.simulate()
-
-    # -- shared ----------------------------------------------------------------------------------
-    def select(self, selected: list) -> None:
-        """Fix the selected experiments and build (and so check) their set-ups now, before any run. A
-        run with overrides saves its figures in a folder of its own under `figures_dir`, named after
-        it (`run_folder`), so that it never overwrites the figure of another run."""
-        self.selected = list(selected)
-        self._setups = {e: self.build_setup(e, self.overrides) for e in self.selected}
-        if self.overrides and self.figures_dir is not None:
-            self.figures_dir = self.figures_dir / run_folder(self.selected, self.overrides)
-
-    def is_selected(self, exp: str) -> bool:
-        return exp in self.selected
-
-    def setup(self, exp: str):
-        """The set-up of `exp`: with the overrides if selected, the table's values otherwise."""
-        if exp not in self._setups:
-            self._setups[exp] = self.build_setup(exp, None)
-        return self._setups[exp]
-
-    def run(self, exp: str) -> pd.DataFrame:
-        if exp not in self._runs:
-            self._runs[exp] = self.simulate(self.setup(exp))
-        return self._runs[exp]
-
-    def metrics(self, exp: str) -> dict:
-        if exp not in self._metrics:
-            self._metrics[exp] = self.compute_metrics(self.run(exp), self.setup(exp))
-        return self._metrics[exp]
-
-    def claims_table(self, exp: str) -> pd.DataFrame:
-        mine = claims_for(self.claims, exp)
-        needed = {exp} | references(mine)
-        return evaluate(mine, {e: self.metrics(e) for e in needed})
-
-    def provenance(self, exp: str) -> str:
-        row = self.rows[exp]
-        return (f"stated by the paper: {' '.join(row['stated'])}\n"
-                f"chosen by us:        {' '.join(row['chosen'])}\n"
-                f"why: {row['why']}")
-
-    def overridden_title(self, title: str) -> str:
-        if self.overrides:
-            title += "  [overridden: " + ", ".join(f"{k}={v}" for k, v in self.overrides.items()) + "]"
-        return title
-
-    def judge(self, table: pd.DataFrame) -> None:
-        """Print the claims table; hold it to the recorded verdicts unless parameters were changed."""
-        print(report(table))
-        if self.overrides:
-            print(f"verdicts not checked against {self.claims_path.name}: parameters overridden")
-        else:
-            check(table)
-
-    def parameter_table(self, cols: list, list_cols=()) -> pd.DataFrame:
-        """The table's rows in short, the values a reader compares with the captions. With overrides,
-        a selected row shows the values its run uses, and a last column names what was overridden."""
-        rows = {e: self.setup(e).row if self.overrides and self.is_selected(e) else self.rows[e] for e in self.rows}
-        out = pd.DataFrame([{c: rows[e][c] for c in cols} for e in rows], index=list(rows))
-        for c in list_cols:
-            out[c] = [" ".join(f"{v:g}" for v in vals) or "-" for vals in out[c]]
-        if self.overrides:
-            out["overridden"] = [", ".join(f"{k}={rows[e][k]}" for k in rows[e].get("overridden", ())) or "-"
-                                 for e in rows]
-        return out
+# The report base class lives in varp/reports.py; its names are varp.claims' too.
+from .reports import ClaimsReport, run_folder  # noqa: E402, F401

@@ -4,19 +4,20 @@ redrawing the plan view and the fan thrusts F_R, F_L (eqs 22-23) of one forward-
 
 It starts from a row of `data/kelly_experiments.csv`, so its first figure has the caption's values;
 any other column of the row can be fixed at the start (`KellyExplorer("fig03", t_final=600)`).
-C_r and ℓ_r are the obstacles' repulsion (one value for all of them), or the target's in a row
-without obstacles.
+The sliders are named as the table's columns, the names papermill takes: alpha, Ca_T, la_T, then
+Cr_O, lr_O (the obstacles' repulsion, one value for all of them), or Cr_T, lr_T (the target's) in a
+row without obstacles, and start_x, start_y.
 
 >>> ex = KellyExplorer("fig03")
 >>> ex.defaults
-{'alpha': 0.2, 'Ca': 4.0, 'la': 5.0, 'Cr': 3.0, 'lr': 0.5, 'start_x': 0.0, 'start_y': 0.0}
+{'alpha': 0.2, 'Ca_T': 4.0, 'la_T': 5.0, 'Cr_O': 3.0, 'lr_O': 0.5, 'start_x': 0.0, 'start_y': 0.0}
 >>> setup, run = ex.run(alpha=0.5)
 >>> setup.alpha, round(float(run["t"].iloc[-1]), 6)
 (0.5, 300.0)
->>> ex.run(la=0.0)
+>>> ex.run(la_T=0.0)
 Traceback (most recent call last):
 ...
-ValueError: la (ℓ_a, the target's attractive range, m) must be > 0, got 0.0
+ValueError: la_T (ℓ_a, the target's attractive range, m) must be > 0, got 0.0
 """
 
 from __future__ import annotations
@@ -32,10 +33,10 @@ from .figures import KellyCanvas
 
 SLIDERS = (
     P.Slider("alpha", "α (N)", 0.05, 2.0, 0.05, "α, the self-propelling magnitude, N", positive),
-    P.Slider("Ca", "C_a", 0.0, 40.0, 0.5, "C_a, the target's attractive magnitude", nonnegative),
-    P.Slider("la", "ℓ_a (m)", 0.5, 40.0, 0.5, "ℓ_a, the target's attractive range, m", positive),
-    P.Slider("Cr", "C_r", 0.0, 10.0, 0.1, "C_r, the repulsive magnitude", nonnegative),
-    P.Slider("lr", "ℓ_r (m)", 0.1, 5.0, 0.1, "ℓ_r, the repulsive range, m", positive),
+    P.Slider("Ca_T", "C_a", 0.0, 40.0, 0.5, "C_a, the target's attractive magnitude", nonnegative),
+    P.Slider("la_T", "ℓ_a (m)", 0.5, 40.0, 0.5, "ℓ_a, the target's attractive range, m", positive),
+    P.Slider("Cr_O", "C_r", 0.0, 10.0, 0.1, "C_r, the repulsive magnitude", nonnegative),
+    P.Slider("lr_O", "ℓ_r (m)", 0.1, 5.0, 0.1, "ℓ_r, the repulsive range, m", positive),
     P.Slider("start_x", "start x (m)", -5.0, 20.0, 0.5, "start x, m", finite_real),
     P.Slider("start_y", "start y (m)", -5.0, 20.0, 0.5, "start y, m", finite_real),
 )
@@ -55,16 +56,13 @@ class KellyExplorer(P.Explorer):
         checked as papermill overrides are.
     """
 
-    sliders = SLIDERS
-
     def __init__(self, experiment: str = "fig03", **fixed):
         super().__init__()
         self.experiment, self.fixed = experiment, dict(fixed)
         self.rows = kelly_rows()                 # read once: a redraw only builds a set-up
         base = self.setup(self.fixed)            # checks the row and the fixed values now
-        columns, defaults = P.source_sliders(base)
-        self.columns = {**columns, "start_x": "start_x", "start_y": "start_y"}
-        self.defaults = {**defaults, "start_x": base.start[0], "start_y": base.start[1]}
+        self.defaults = {**P.source_sliders(base), "start_x": base.start[0], "start_y": base.start[1]}
+        self.sliders = P.named_sliders(SLIDERS, list(self.defaults))
 
     def setup(self, overrides: dict):
         return kelly_setup(self.experiment, overrides, rows=self.rows)

@@ -25,7 +25,7 @@ import io
 import os
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import ipywidgets as widgets
@@ -66,9 +66,9 @@ class Slider:
 class Explorer:
     """One row of a table, the sliders that replace its values, and a canvas that draws a run.
 
-    A subclass sets `sliders` (a tuple of `Slider`), and in `__init__` `defaults` (the sliders' first
-    values: the row's), `columns` ({slider: table column}) and `fixed` (columns fixed for every
-    redraw); it builds the set-up in `setup(overrides)`, runs it in `simulate(setup)` (varp's compiled
+    A subclass sets in `__init__` `sliders` (a tuple of `Slider`, each named as the table column it
+    replaces, the name papermill takes), `defaults` (the sliders' first values: the row's) and `fixed`
+    (columns fixed for every redraw); it builds the set-up in `setup(overrides)`, runs it in `simulate(setup)` (varp's compiled
     loop), summarises a run in `summary(setup, run)` and makes its canvas in `make_canvas()` (an
     object with `.figure` and `.update(setup, run, title)`, from `varp.explorers.figures`).
     """
@@ -95,7 +95,7 @@ class Explorer:
                 raise ValueError(f"{name!r} is not a slider of the explorer; sliders: {', '.join(by_name)}")
             value = by_name[name].checked(value)
             # The obstacles' C_r, l_r are list columns: one value applies to every obstacle.
-            out[self.columns[name]] = repr(value) if self.columns[name].endswith("_O") else value
+            out[name] = repr(value) if name.endswith("_O") else value
         return out
 
     def run(self, **values):
@@ -132,17 +132,24 @@ class Explorer:
                   "the Figure, e.g. to .savefig('explorer.png'))")
 
 
-def source_sliders(setup) -> tuple[dict, dict]:
-    """The sliders α, C_a, ℓ_a, C_r, ℓ_r that every explorer has: ({slider: table column}, {slider:
-    first value}). C_r and ℓ_r replace the obstacles' repulsion when the row has obstacles (the
-    largest of several different ones, as in Fig 6), else the target's own."""
+def source_sliders(setup) -> dict:
+    """The sliders α, C_a, ℓ_a, C_r, ℓ_r that every explorer has, named as the table's columns (the
+    names papermill takes): {column: first value}. C_r and ℓ_r are the obstacles' repulsion (Cr_O,
+    lr_O; the largest of several different ones, as in Fig 6) when the row has obstacles, else the
+    target's own (Cr_T, lr_T)."""
     if setup.obstacles:
-        Cr, lr = "Cr_O", "lr_O"
-        Cr0, lr0 = max(o.Cr for o in setup.obstacles), max(o.lr for o in setup.obstacles)
-    else:
-        Cr, lr, Cr0, lr0 = "Cr_T", "lr_T", setup.target.Cr, setup.target.lr
-    columns = {"alpha": "alpha", "Ca": "Ca_T", "la": "la_T", "Cr": Cr, "lr": lr}
-    return columns, {"alpha": setup.alpha, "Ca": setup.target.Ca, "la": setup.target.la, "Cr": Cr0, "lr": lr0}
+        return {"alpha": setup.alpha, "Ca_T": setup.target.Ca, "la_T": setup.target.la,
+                "Cr_O": max(o.Cr for o in setup.obstacles), "lr_O": max(o.lr for o in setup.obstacles)}
+    return {"alpha": setup.alpha, "Ca_T": setup.target.Ca, "la_T": setup.target.la, "Cr_T": setup.target.Cr,
+            "lr_T": setup.target.lr}
+
+
+def named_sliders(sliders: tuple, names: list) -> tuple:
+    """`sliders` (α, C_a, ℓ_a, C_r, ℓ_r, then the start's two, in that order) renamed `names`: the
+    columns they replace, so that a slider and the papermill parameter have one name."""
+    if len(names) != len(sliders):
+        raise ValueError(f"{len(sliders)} sliders need {len(sliders)} names, got {names}")
+    return tuple(replace(s, name=n) for s, n in zip(sliders, names))
 
 
 def _kernel():
@@ -179,7 +186,7 @@ class Panel:
     """An explorer's sliders, its figure (a PNG image that each redraw replaces) and a message line
     (the run's summary and the redraw time, or the ValueError of a value varp refuses).
 
-    `update(**values)` is what a slider does, callable from code as well: `panel.update(la=0.0)`
+    `update(**values)` is what a slider does, callable from code as well: `panel.update(la_T=0.0)`
     shows varp's message and keeps the figure and the values as they were.
     """
 

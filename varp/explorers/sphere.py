@@ -4,17 +4,19 @@ distances to the target and the nearest obstacle of one run of eq 52 (control fi
 varp's compiled loop (`varp.mvarp.compiled.trajectory`), in a fraction of a second.
 
 It starts from a panel of `data/sphere_experiments.csv`, so its first figure has the caption's
-values; any other column can be fixed at the start (`SphereExplorer("fig15d", mu=8)`). C_r and ℓ_r
-are the obstacles' repulsion (one value for all), or the target's in a panel without obstacles.
+values; any other column can be fixed at the start (`SphereExplorer("fig15d", mu=8)`). The sliders
+are named as the table's columns, the names papermill takes: alpha, Ca_T, la_T, then Cr_O, lr_O (the
+obstacles' repulsion, one value for all) or Cr_T, lr_T (the target's) in a panel without obstacles,
+and x0_lat, x0_lon.
 v(0) keeps the panel's speed and its angle from the direction of the target when the start moves.
 
 >>> ex = SphereExplorer("fig20a")
->>> ex.defaults["Cr"], ex.defaults["start_lon"]
+>>> ex.defaults["Cr_O"], ex.defaults["x0_lon"]
 (4.0, 0.0)
->>> ex.run(lr=-0.1)
+>>> ex.run(lr_O=-0.1)
 Traceback (most recent call last):
 ...
-ValueError: lr (ℓ_r, the repulsive range, rad) must be > 0, got -0.1
+ValueError: lr_O (ℓ_r, the repulsive range, rad) must be > 0, got -0.1
 """
 
 from __future__ import annotations
@@ -32,12 +34,12 @@ from .figures import SphereCanvas
 
 SLIDERS = (
     P.Slider("alpha", "α", 0.1, 8.0, 0.1, "α, the self-propelling magnitude", positive),
-    P.Slider("Ca", "C_a", 0.0, 20.0, 0.25, "C_a, the target's attractive magnitude", nonnegative),
-    P.Slider("la", "ℓ_a (rad)", 0.05, 1.5, 0.05, "ℓ_a, the target's attractive range, rad", positive),
-    P.Slider("Cr", "C_r", 0.0, 10.0, 0.1, "C_r, the repulsive magnitude", nonnegative),
-    P.Slider("lr", "ℓ_r (rad)", 0.01, 1.0, 0.01, "ℓ_r, the repulsive range, rad", positive),
-    P.Slider("start_lat", "start lat (°)", -90.0, 90.0, 1.0, "the start's latitude, degrees", finite_real),
-    P.Slider("start_lon", "start lon (°)", -180.0, 180.0, 1.0, "the start's longitude, degrees", finite_real),
+    P.Slider("Ca_T", "C_a", 0.0, 20.0, 0.25, "C_a, the target's attractive magnitude", nonnegative),
+    P.Slider("la_T", "ℓ_a (rad)", 0.05, 1.5, 0.05, "ℓ_a, the target's attractive range, rad", positive),
+    P.Slider("Cr_O", "C_r", 0.0, 10.0, 0.1, "C_r, the repulsive magnitude", nonnegative),
+    P.Slider("lr_O", "ℓ_r (rad)", 0.01, 1.0, 0.01, "ℓ_r, the repulsive range, rad", positive),
+    P.Slider("x0_lat", "start lat (°)", -90.0, 90.0, 1.0, "the start's latitude, degrees", finite_real),
+    P.Slider("x0_lon", "start lon (°)", -180.0, 180.0, 1.0, "the start's longitude, degrees", finite_real),
 )
 # 'reaches' on S^2, drawn as the dotted line of the distance panel (data/metric_settings.csv).
 ARRIVAL_RADIUS = read_settings(DATA / "metric_settings.csv", "sphere")["arrival_radius"]
@@ -54,16 +56,13 @@ class SphereExplorer(P.Explorer):
         Other columns fixed for every redraw (`mu=8`, `steps=3000`), checked as papermill overrides.
     """
 
-    sliders = SLIDERS
-
     def __init__(self, panel: str = "fig17", **fixed):
         super().__init__()
         self.panel, self.fixed = panel, dict(fixed)
         self.rows = sphere_rows()               # read once: a redraw only builds a set-up
         base = self.setup(self.fixed)           # checks the row and the fixed values now
-        columns, defaults = P.source_sliders(base)
-        self.columns = {**columns, "start_lat": "x0_lat", "start_lon": "x0_lon"}
-        self.defaults = {**defaults, "start_lat": base.row["x0_lat"], "start_lon": base.row["x0_lon"]}
+        self.defaults = {**P.source_sliders(base), "x0_lat": base.row["x0_lat"], "x0_lon": base.row["x0_lon"]}
+        self.sliders = P.named_sliders(SLIDERS, list(self.defaults))
 
     def setup(self, overrides: dict):
         return sphere_setup(self.panel, overrides, rows=self.rows)

@@ -141,6 +141,26 @@ def segment_crossings(x, y, a, b) -> int:
     return int(np.count_nonzero((along >= 0.0) & (along <= 1.0)))
 
 
+def segment_distance(x, y, a, b) -> np.ndarray:
+    """Distance of each (x, y) from the segment from a to b (a wall through its end obstacles).
+
+    >>> segment_distance([0.0, 3.0, -2.0], [2.0, 0.0, 0.0], (-1.0, 0.0), (1.0, 0.0)).tolist()
+    [2.0, 2.0, 1.0]
+    """
+    a = np.asarray(a, dtype=float)
+    ab = np.asarray(b, dtype=float) - a
+    px, py = np.asarray(x, dtype=float) - a[0], np.asarray(y, dtype=float) - a[1]
+    s = np.clip((px * ab[0] + py * ab[1]) / float(ab @ ab), 0.0, 1.0)
+    return np.hypot(px - s * ab[0], py - s * ab[1])
+
+
+def turning_per_length(theta_unwrapped, x, y) -> float:
+    """Total turning of the heading per unit path length (rad/m): 0 for a straight path, 1/R on a
+    circle of radius R; undefined (NaN) for a path of no length."""
+    length = path_length(x, y)
+    return total_turning(theta_unwrapped) / length if length > 0 else NAN
+
+
 def coefficient_of_variation(a) -> float:
     """std / mean of a positive quantity (an orbit radius): 0 for a perfect circle."""
     a = np.asarray(a, dtype=float)
@@ -191,7 +211,8 @@ METRICS = (
     "thrust_peak_ratio_before_after", "orbit_radius", "orbit_radius_cv", "thrust_spread_final",
     "thrust_spread_final_over_alpha", "thrust_reversal_share", "mean_thrust", "peak_thrust", "min_thrust",
     "peak_steering", "thrust_variation_rate", "path_length", "turning_per_metre", "max_path_offset",
-    "turning_per_length_common", "bend_onset_time", "bend_direction", "heading_range_on_approach_deg",
+    "turning_per_length_common", "turning_per_length_approach", "thrust_spread", "thrust_spread_over_alpha",
+    "final_thrust_sum_over_alpha", "wall_distance_on_approach", "wall_side_share_on_approach", "bend_onset_time", "bend_direction", "heading_range_on_approach_deg",
     "initial_turn_direction", "wrap_drops_before_arrival", "wrap_rises_before_arrival", "bulge_height",
     "bulge_height_shown", "bulge_area", "closest_obstacle", "closest_obstacle_over_lr", "ends_on_start_side",
     "barrier_crossings")
@@ -223,7 +244,7 @@ def metrics(run, setup, settings: dict, names=None) -> dict:
     FL = run["FL"].to_numpy()
     theta_w = run["theta"].to_numpy()
     if want("heading_range_before_arrival_deg", "turning_per_metre", "turning_per_length_common",
-            "heading_range_on_approach_deg", "initial_turn_direction"):
+            "turning_per_length_approach", "heading_range_on_approach_deg", "initial_turn_direction"):
         theta = unwrapped(theta_w)
     steer = FR - FL
     q = setup.target.position
@@ -273,6 +294,14 @@ def metrics(run, setup, settings: dict, names=None) -> dict:
     final = slice(len(t) - max(2, int(round(settings["final_window"] / h))), len(t))
     out["thrust_spread_final"] = max(value_range(FR[final]), value_range(FL[final]))
     out["thrust_spread_final_over_alpha"] = out["thrust_spread_final"] / setup.alpha
+    # The fans' settled push: the mean of F_R + F_L over the last window, in units of alpha (eqs 22-23:
+    # F_R + F_L = alpha + (-grad V).xi, so 0 where the potential's part cancels alpha).
+    if want("final_thrust_sum_over_alpha"):
+        out["final_thrust_sum_over_alpha"] = float(np.mean(FR[final] + FL[final])) / setup.alpha
+    # The thrusts' spread: each fan's standard deviation over the run, the mean of the two (N).
+    if want("thrust_spread", "thrust_spread_over_alpha"):
+        out["thrust_spread"] = 0.5 * (float(np.std(FR)) + float(np.std(FL)))
+        out["thrust_spread_over_alpha"] = out["thrust_spread"] / setup.alpha
     if want("thrust_reversal_share"):
         out["thrust_reversal_share"] = 0.5 * (reversal_share(FR) + reversal_share(FL))
     if want("mean_thrust"):
@@ -298,6 +327,9 @@ def metrics(run, setup, settings: dict, names=None) -> dict:
         length_common = path_length(x[common], y[common])
         out["turning_per_length_common"] = (total_turning(theta[common]) / length_common
                                             if length_common > 0 else NAN)
+    # ... and on the approach alone: from the start to the first arrival (the whole run without one).
+    if want("turning_per_length_approach"):
+        out["turning_per_length_approach"] = turning_per_length(theta[before], x[before], y[before])
 
     # The bend: the first time the fans disagree by more than a set fraction of alpha.
     if want("bend_onset_time", "bend_direction", "heading_range_on_approach_deg"):
@@ -335,11 +367,19 @@ def metrics(run, setup, settings: dict, names=None) -> dict:
             out["ends_on_start_side"] = float(np.sign(side[0]) == np.sign(side[1]))
             if want("barrier_crossings"):
                 out["barrier_crossings"] = float(segment_crossings(x, y, first, last))
+            # Along a wall: how near its segment the approach keeps, and how much of it on the start's side.
+            if want("wall_distance_on_approach"):
+                out["wall_distance_on_approach"] = float(np.mean(segment_distance(x[before], y[before], first, last)))
+            if want("wall_side_share_on_approach"):
+                lat = lateral_deviation(x[before], y[before], first, last)
+                start_side = np.sign(lateral_deviation([setup.start[0]], [setup.start[1]], first, last)[0])
+                out["wall_side_share_on_approach"] = float(np.mean(np.sign(lat) == start_side))
         else:
-            out["ends_on_start_side"] = NAN
-            out["barrier_crossings"] = NAN
+            for k in ("ends_on_start_side", "barrier_crossings", "wall_distance_on_approach",
+                      "wall_side_share_on_approach"):
+                out[k] = NAN
     else:
-        for k in ("closest_obstacle", "closest_obstacle_over_lr",
-                  "ends_on_start_side", "barrier_crossings"):
+        for k in ("closest_obstacle", "closest_obstacle_over_lr", "ends_on_start_side", "barrier_crossings",
+                  "wall_distance_on_approach", "wall_side_share_on_approach"):
             out[k] = NAN
     return out if names is None else {k: out[k] for k in METRICS if k in names}

@@ -333,7 +333,8 @@ METRICS = (
     "min_target_distance", "arrival_step", "captured", "orbit_radius", "fraction_near",
     "median_distance_second_half", "coverage", "visits", "visit_rate", "max_offset_before_arrival_deg",
     "max_path_offset", "turns_after_arrival", "turn_rate_after_arrival", "winding_second_half",
-    "turning_rate", "turning_roughness", "turning_per_length_common", "closest_obstacle",
+    "turning_rate", "turning_roughness", "turning_per_length_common", "turning_per_length_approach",
+    "closest_obstacle",
     "closest_obstacle_over_lr", "offset_until_near_obstacle_deg", "max_offset_before_arrival_over_lr",
     "barrier_crossings")
 
@@ -383,7 +384,7 @@ def metrics(run, setup, settings: dict, names=None) -> dict:
         out["turn_rate_after_arrival"] = NAN
     if want("winding_second_half"):
         out["winding_second_half"] = abs(winding(run, q, start=half))
-    if want("turning_rate", "turning_roughness", "turning_per_length_common"):
+    if want("turning_rate", "turning_roughness", "turning_per_length_common", "turning_per_length_approach"):
         turning = signed_turning(run)
         t_total = len(run) * h
         out["turning_rate"] = float(np.abs(turning).sum()) / t_total
@@ -393,6 +394,11 @@ def metrics(run, setup, settings: dict, names=None) -> dict:
         length = float(np.sum(Sphere(2).dist(positions(run)[:n_common], positions(run)[1:n_common + 1])))
         out["turning_per_length_common"] = (float(np.abs(turning[:n_common]).sum()) / length
                                             if length > 0 else NAN)
+        # ... and on the approach alone: the steps up to the first arrival (every step without one).
+        n_approach = len(run) - 1 if arr is None else min(arr, len(run) - 1)
+        length = float(np.sum(Sphere(2).dist(positions(run)[:n_approach], positions(run)[1:n_approach + 1])))
+        out["turning_per_length_approach"] = (float(np.abs(turning[:n_approach]).sum()) / length
+                                              if length > 0 else NAN)
 
     if setup.obstacles:
         lr = min(o.lr for o in setup.obstacles)

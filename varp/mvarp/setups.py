@@ -128,7 +128,9 @@ def scene_overrides(row: dict, values: dict, panel: str = "") -> dict:
     and latitude across it: target_distance_deg moves the target (and the obstacles' longitudes in
     proportion), obstacle_along_shift_deg / obstacle_lateral_shift_deg move every obstacle,
     barrier_spacing spreads a barrier's latitudes about their mean; mu, aim0_deg and speed0 replace
-    the row's. Every other rotation of the scene is a symmetry of the sphere and is not drawn.
+    the row's; alpha_scale, steps_scale, la_T_scale, lr_T_scale, Cr_T_scale and lr_O_scale multiply
+    the row's own value (those the paper leaves unstated for Figs 16-20). Every other rotation of the
+    scene is a symmetry of the sphere and is not drawn.
 
     >>> scene_overrides(sphere_rows()["fig17"], {"target_distance_deg": 30.0, "mu": 3.0})
     {'target_lon': 30.0, 'mu': 3.0, 'obstacle_lat': '0.0', 'obstacle_lon': '15.0'}
@@ -145,6 +147,14 @@ def scene_overrides(row: dict, values: dict, panel: str = "") -> dict:
     for name, column in (("mu", "mu"), ("aim0_deg", "aim0"), ("speed0", "speed0")):
         if name in values:
             out[column] = values[name]
+    # values the paper does not state for Figs 16-20, drawn as factors on the row's own
+    for column in ("alpha", "la_T", "lr_T", "Cr_T"):
+        if f"{column}_scale" in values:
+            out[column] = row[column] * values[f"{column}_scale"]
+    if "steps_scale" in values:
+        out["steps"] = max(1, int(round(row["steps"] * values["steps_scale"])))
+    if "lr_O_scale" in values and row["lr_O"]:
+        out["lr_O"] = " ".join(repr(float(v) * values["lr_O_scale"]) for v in row["lr_O"])
     lats, lons = list(row["obstacle_lat"]), list(row["obstacle_lon"])
     if lats:
         if "barrier_spacing" in values:

@@ -190,22 +190,31 @@ _VERDICT_COLOURS = {"holds": "#2e7d32", "fails": "#c62828", "inconclusive": "#75
 def support(table, title: str) -> Figure:
     """Every claim's support: the share of draws in which it holds, with its Wilson 95 % interval, one
     row per claim, coloured by the verdict at our geometry (`varp.studies.support.support` tables,
-    concatenated over models). The dashed line at 1/2 separates typical verdicts from lucky ones."""
+    concatenated over models). A table with both priors shows the narrow one (filled) above the broad
+    one (open) on each row. The dashed line at 1/2 separates typical verdicts from lucky ones."""
     models = list(dict.fromkeys(table["model"]))
-    heights = [max(3.0, 0.17 * (table["model"] == m).sum() + 1.2) for m in models]
+    priors = list(dict.fromkeys(table["prior"])) if "prior" in table else [None]
+    first = table if priors == [None] else table[table["prior"] == priors[0]]
+    heights = [max(3.0, 0.17 * (first["model"] == m).sum() + 1.2) for m in models]
     fig = Figure(figsize=(11, sum(heights)), layout="constrained")
     axes = fig.subplots(len(models), 1, gridspec_kw={"height_ratios": heights}, squeeze=False)[:, 0]
+    shift = {p: (0.18 - 0.36 * i if len(priors) > 1 else 0.0) for i, p in enumerate(priors)}
     for ax, model in zip(axes, models):
-        t = table[table["model"] == model].reset_index(drop=True)
+        for prior in priors:
+            t = table[(table["model"] == model) & ((table["prior"] == prior) if prior else True)].reset_index(drop=True)
+            y = np.arange(len(t))[::-1] + shift[prior]
+            for verdict, colour in _VERDICT_COLOURS.items():
+                sel = (t["verdict"] == verdict).to_numpy()
+                if not sel.any():
+                    continue
+                f = t["holds_fraction"].to_numpy()[sel]
+                err = np.vstack([f - t["ci_low"].to_numpy()[sel], t["ci_high"].to_numpy()[sel] - f])
+                filled = prior in (None, priors[0])
+                ax.errorbar(f, y[sel], xerr=err, fmt="o", ms=4, color=colour, capsize=2, lw=1,
+                            mfc=colour if filled else "white",
+                            label=f"{verdict} at our geometry" + (f", {prior} prior" if prior else ""))
+        t = first[first["model"] == model].reset_index(drop=True)
         y = np.arange(len(t))[::-1]
-        for verdict, colour in _VERDICT_COLOURS.items():
-            sel = (t["verdict"] == verdict).to_numpy()
-            if not sel.any():
-                continue
-            f = t["holds_fraction"].to_numpy()[sel]
-            err = np.vstack([f - t["ci_low"].to_numpy()[sel], t["ci_high"].to_numpy()[sel] - f])
-            ax.errorbar(f, y[sel], xerr=err, fmt="o", ms=4, color=colour, capsize=2, lw=1,
-                        label=f"{verdict} at our geometry")
         ax.axvline(0.5, color="k", ls="--", lw=0.8)
         labels = [f"{e}: {c[:55]}" + (" [by construction]" if k == "construction" else "")
                   for e, c, k in zip(t["experiment"], t["claim"], t["cls"])]
@@ -219,5 +228,32 @@ def support(table, title: str) -> Figure:
     for ax in axes:
         legend.update(zip(*reversed(ax.get_legend_handles_labels())))
     fig.legend(list(legend.values()), list(legend), loc="outside lower center", ncols=3, fontsize=9)
+    fig.suptitle(title)
+    return fig
+
+
+@styled
+def drivers(table, title: str, n: int = 10) -> Figure:
+    """The n strongest drivers (`varp.studies.support.drivers` rows): for each claim, the holds
+    fraction in the lowest and the highest third of the draws of its main driver, joined by a line,
+    labelled with the driver and where the claim flips."""
+    t = table[table["driver"] != "-"].sort_values(["effect", "model", "experiment"], ascending=[False, True, True],
+                                                  kind="stable").head(n).reset_index(drop=True)
+    fig = Figure(figsize=(11, 0.42 * max(len(t), 1) + 1.6), layout="constrained")
+    ax = fig.subplots()
+    y = np.arange(len(t))[::-1]
+    for yi, r in zip(y, t.itertuples()):
+        ax.plot([r.low_third, r.high_third], [yi, yi], color="0.6", lw=1.5, zorder=1)
+    ax.scatter(t["low_third"], y, marker="<", s=40, color="#1565c0", zorder=2, label="lowest third of the driver's draws")
+    ax.scatter(t["high_third"], y, marker=">", s=40, color="#e65100", zorder=2, label="highest third")
+    labels = [f"{r.experiment}: {r.claim[:48]}\n{r.driver}: holds in {r.below:.2f} below {r.cut:g}, {r.above:.2f} above"
+              for r in t.itertuples()]
+    ax.set_yticks(y, labels, fontsize=7)
+    ax.set_xlim(-0.02, 1.02)
+    ax.set_ylim(-0.7, len(t) - 0.3)
+    ax.axvline(0.5, color="k", ls="--", lw=0.8)
+    ax.set_xlabel("share of draws in which the claim holds")
+    ax.grid(axis="x", alpha=0.3)
+    fig.legend(loc="outside lower center", ncols=2, fontsize=9)
     fig.suptitle(title)
     return fig

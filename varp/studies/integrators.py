@@ -327,8 +327,9 @@ def claims_across(model: str, variants: list, metrics: dict | None = None, *, co
     -------
     pandas.DataFrame
         One row per claim: experiment, claim, kind, rule, then for each variant its value
-        (3 significant figures) and its verdict (holds / fails / inconclusive), and ``flips`` (True
-        when some variant's verdict differs from another's).
+        (3 significant figures), its verdict (holds / fails / inconclusive) and whether the kind's
+        other readings agree with it (`varp.claims.agreement`), and ``flips`` (True when some
+        variant's verdict differs from another's).
     """
     checked = _check_variants(model, variants)
     if metrics is None:
@@ -346,6 +347,7 @@ def claims_across(model: str, variants: list, metrics: dict | None = None, *, co
     for label, t in tables.items():
         out[label] = t["value"].to_numpy()
         out[f"{label} verdict"] = t["verdict"].to_numpy()
+        out[f"{label} agreement"] = t["agreement"].to_numpy()
     verdicts = np.array([t["verdict"].to_numpy() for t in tables.values()])
     out["flips"] = (verdicts != verdicts[0]).any(axis=0)
     return out
@@ -354,24 +356,74 @@ def claims_across(model: str, variants: list, metrics: dict | None = None, *, co
 def flip_summary(table: pd.DataFrame) -> pd.DataFrame:
     """Per experiment: how many claims, how many hold under every variant, and which flip."""
     cols = [c for c in table.columns if c.endswith(" verdict")]
+    agree = [c for c in table.columns if c.endswith(" agreement")]
     rows = []
     for exp, g in table.groupby("experiment", sort=False):
         always = (g[cols] == "holds").all(axis=1)
         never = (g[cols] == "fails").all(axis=1)
+        robust = (g[agree] == "robust").all(axis=1)
         rows.append({"experiment": exp, "claims": len(g), "hold in every variant": int(always.sum()),
                      "fail in every variant": int(never.sum()),
+                     "robust to reading in every variant": int(robust.sum()),
                      "flip": "; ".join(g.loc[g["flips"], "claim"]) or "-"})
     return pd.DataFrame(rows)
 
 
 def compact(table: pd.DataFrame) -> pd.DataFrame:
-    """A `claims_across` table for reading: per variant one column 'value ✓' or 'value ✗'."""
+    """A `claims_across` table for reading: per variant one column 'value ✓' or 'value ✗', with an 'r'
+    where the claim's other readings do not all give that verdict (reading-dependent)."""
     labels = [c[:-len(" verdict")] for c in table.columns if c.endswith(" verdict")]
     marks = {"holds": "✓", "fails": "✗", "inconclusive": "?"}
     out = table[["experiment", "claim"]].copy()
     for label in labels:
-        out[label] = [f"{v:g} {marks[h]}" for v, h in zip(table[label], table[f"{label} verdict"])]
+        out[label] = [f"{v:g} {marks[h]}" + ("" if a == "robust" else " r")
+                      for v, h, a in zip(table[label], table[f"{label} verdict"], table[f"{label} agreement"])]
     out["flips"] = ["FLIPS" if f else "" for f in table["flips"]]
+    return out
+
+
+NUMERICS_CLAIMS = DATA / "numerics_claims.csv"
+#: The convergence runs the numerics claims are recorded from: notebook 05's default parameters
+#: (tests/test_results.py holds the notebook's parameters cell to them).
+NUMERICS_GRIDS = dict(kelly_smooth=["fig03", "fig08"], euler_h=[0.02, 0.01, 0.005, 0.0025],
+                      rk4_h=[0.08, 0.04, 0.02, 0.01], ivp_rtol=1e-12, error_floor=1e-10,
+                      sphere_runs={"fig17": 2.5, "fig20a": 10.0}, sphere_h=[0.04, 0.02, 0.01, 0.005, 0.0025],
+                      sphere_h_ref=1e-5)
+
+
+def numerics_convergence(grids: dict | None = None) -> pd.DataFrame:
+    """The convergence tables of notebook 05's smooth runs (its default grids, `NUMERICS_GRIDS`), one
+    table: what `numerics_metrics` reads."""
+    g = {**NUMERICS_GRIDS, **(grids or {})}
+    tables = [kelly_convergence(e, {"euler": g["euler_h"], "rk4": g["rk4_h"]}, rtol=g["ivp_rtol"])[0]
+              for e in g["kelly_smooth"]]
+    tables += [sphere_convergence(p, {"euler": g["sphere_h"], "heun": g["sphere_h"]}, d, h_ref=g["sphere_h_ref"],
+                                  check_h=(1e-3, 1e-4))[0] for p, d in g["sphere_runs"].items()]
+    return pd.concat(tables, ignore_index=True)
+#: Stages (field evaluations) per step: what a step of each scheme costs.
+STAGES = {"euler": 1, "heun": 2, "rk4": 4}
+
+
+def numerics_metrics(conv: pd.DataFrame, h: float = 0.01, floor: float = 0.0) -> dict:
+    """What the claims of `data/numerics_claims.csv` read of a convergence table (`kelly_convergence`,
+    `sphere_convergence` rows), per experiment: `euler_error_order` (the observed order of forward
+    Euler's global error over its h), `higher_over_euler_error` (the higher-order scheme's error at
+    step `h` over Euler's at `h`) and `higher_over_euler_error_same_cost` (at its stages times `h`,
+    the same number of field evaluations). Errors below `floor` count as `floor`."""
+    out = {}
+    for exp, g in conv.groupby("experiment", sort=False):
+        euler = g[g["method"] == "euler"].set_index("h")["error"].clip(lower=floor)
+        other = g[g["method"] != "euler"]
+        method = other["method"].iloc[0]
+        higher = other.set_index("h")["error"].clip(lower=floor)
+        same_cost = STAGES[method] * h
+        for need, where in ((h, euler), (h, higher), (same_cost, higher)):
+            if not np.isclose(where.index, need).any():
+                raise ValueError(f"{exp}: the convergence table has no step h = {need:g} for the claims")
+        at = lambda t, x: float(t[np.isclose(t.index, x)].iloc[0])   # noqa: E731
+        out[exp] = {"euler_error_order": observed_order(euler.index.to_numpy(), euler.to_numpy()),
+                    "higher_over_euler_error": at(higher, h) / at(euler, h),
+                    "higher_over_euler_error_same_cost": at(higher, same_cost) / at(euler, h)}
     return out
 
 

@@ -19,6 +19,7 @@ import pandas as pd
 
 from .. import claims as C
 from .._checks import check_memory, choice, flag, folder, positive, positive_int
+from ..batch import check_scheduler, dask_client  # noqa: F401 (dask_client: notebook 06 calls M.dask_client)
 from ..kelly import compiled as kelly_compiled
 from ..kelly.metrics import lateral_deviation
 from ..kelly.metrics import metrics as kelly_metrics
@@ -302,8 +303,7 @@ def check_parameters(*, figures_dir, full_size, grid_n, workers, scheduler, sphe
     flag("adaptive", adaptive)
     flag("compare_brute_force", compare_brute_force)
     positive_int("workers", workers)
-    if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
-        raise ValueError(f"scheduler must be the address of a Dask scheduler (text) or None, got {scheduler!r}")
+    check_scheduler(scheduler)
     if sphere_compare is not None:
         choice("sphere_compare", sphere_compare, sphere_compiled.METHODS)
     positive("near_radius", near_radius)
@@ -315,13 +315,6 @@ def check_parameters(*, figures_dir, full_size, grid_n, workers, scheduler, sphe
         check_memory("grid_n", n, n * n * 600 * 2, f"the {n} x {n} cells' runs and summary rows")
 
 
-def dask_client(scheduler):
-    """None for no scheduler, else a `dask.distributed.Client` of the scheduler at that address."""
-    if scheduler is None:
-        return None
-    from distributed import Client
-
-    return Client(scheduler)
 
 
 def map_table(path=None) -> pd.DataFrame:

@@ -35,7 +35,7 @@ import pandas as pd
 
 from .. import claims as C
 from .._checks import choice, folder, positive_int, whole_number
-from ..batch import map_tasks
+from ..batch import check_scheduler, map_tasks
 from ..fleets import metrics as fleet_metrics
 from ..fleets import setups as fleet_setups
 from ..io import atomic_path
@@ -52,7 +52,11 @@ PRIORS = DATA / "unstated_priors.csv"
 SUPPORT = DATA / "claim_support.csv"
 ROBUSTNESS = DATA / "claim_robustness.csv"
 MODELS = ("kelly", "sphere")
+DRIVERS = DATA / "claim_drivers.csv"
 MODES = ("unstated", "perturbed")
+#: The two priors of every unstated value, both fixed before any run drew from them: "narrow", the
+#: tightest range the text allows (narrow_low, narrow_high), and "broad", the range until issue 23.
+PRIORS_NAMES = ("narrow", "broad")
 PRIOR_MODELS = (*MODELS, "fleet", "sphere_fleet")
 PRIOR_COLUMNS = ("model", "name", "low", "high", "unit", "applies", "stated", "chosen", "why")
 #: The stated values the ±5 % study scales, each by its own factor in [1 - spread, 1 + spread].
@@ -60,9 +64,11 @@ STATED = {"kelly": ("alpha", "Ca_T", "la_T", "Cr_O", "lr_O"),
           "sphere": ("alpha", "Ca_T", "la_T", "Cr_T", "lr_T", "Cr_O", "lr_O")}
 
 
-def read_priors(model: str, path=PRIORS) -> list[dict]:
-    """The rows of `data/unstated_priors.csv` for `model`, checked: low <= chosen <= high."""
+def read_priors(model: str, path=PRIORS, prior: str = "broad") -> list[dict]:
+    """The rows of `data/unstated_priors.csv` for `model`, checked: low <= chosen <= high, and the
+    narrow range inside the broad one. `prior` "narrow" gives each value its narrow range."""
     model = choice("model", model, PRIOR_MODELS)
+    prior = choice("prior", prior, PRIORS_NAMES)
     path = Path(path)
     out = []
     with path.open(newline="") as fh:
@@ -80,6 +86,16 @@ def read_priors(model: str, path=PRIORS) -> list[dict]:
             if not low <= chosen <= high:
                 raise ValueError(f"{path}, row {n} ({raw['name']}): chosen {chosen!r} is outside "
                                  f"[{low!r}, {high!r}]")
+            try:
+                narrow = float(raw["narrow_low"]), float(raw["narrow_high"])
+            except (KeyError, TypeError, ValueError):
+                raise ValueError(f"{path}, row {n} ({raw['name']}): narrow_low and narrow_high must be "
+                                 "numbers") from None
+            if not low <= narrow[0] <= narrow[1] <= high:
+                raise ValueError(f"{path}, row {n} ({raw['name']}): the narrow range {list(narrow)} is not "
+                                 f"inside the broad [{low!r}, {high!r}]")
+            if prior == "narrow":
+                low, high = narrow
             applies = raw["applies"].split()
             out.append(dict(name=raw["name"].strip(), low=low, high=high, chosen=chosen,
                             applies=None if applies == ["all"] else set(applies)))
@@ -137,34 +153,126 @@ def _table(model: str):
     return rows, claims, C.metrics_read(claims, needed), build, scene, run, measure
 
 
-def judge_draw(model: str, mode: str, seed: int, spread: float = 0.05) -> list[str]:
-    """Every claim of `model`'s table judged in draw `seed`: one verdict each, in the table's order."""
-    rows, claims, needed, build, scene, run, measure = _table(model)
+def judge_draw(model: str, mode: str, seed: int, spread: float = 0.05, prior: str = "broad") -> list[tuple]:
+    """Every claim of `model`'s table judged in draw `seed`, in the table's order: for each, its
+    verdicts under its primary reading and then each of its other readings (data/claim_readings.csv)."""
     if mode == "unstated":
-        priors = read_priors(model)
-        values = draw_values(priors, seed)
-        overrides = {e: scene(rows[e], _applying(priors, values, e), e) for e in needed}
-    else:
-        rng = np.random.default_rng([11, int(seed)])
-        factors = dict(zip(STATED[model], rng.uniform(1 - spread, 1 + spread, len(STATED[model])).tolist()))
-        overrides = {e: _scaled(rows[e], factors) for e in needed}
+        priors = read_priors(model, prior=prior)
+        return judge_values(model, draw_values(priors, seed), priors)
+    rows, claims, needed, build, scene, run, measure = _table(model)
+    rng = np.random.default_rng([11, int(seed)])
+    factors = dict(zip(STATED[model], rng.uniform(1 - spread, 1 + spread, len(STATED[model])).tolist()))
+    overrides = {e: _scaled(rows[e], factors) for e in needed}
     found = {}
     for e, names in needed.items():
         setup = build(e, overrides[e], rows=rows)
         found[e] = measure(run(setup), setup, names)
-    return C.evaluate(claims, found)["verdict"].tolist()
+    return [tuple(C.judged(c, d, found)[3] for d in C._measurements(c)) for c in claims]
+
+
+def judge_values(model: str, values: dict, priors: list) -> list[tuple]:
+    """Every claim of `model`'s table judged with the unstated values `values` ({name: value} for
+    each of `priors`): its verdicts under each reading, primary first, in the table's order."""
+    rows, claims, needed, build, scene, run, measure = _table(model)
+    found = {}
+    for e, names in needed.items():
+        setup = build(e, scene(rows[e], _applying(priors, values, e), e), rows=rows)
+        found[e] = measure(run(setup), setup, names)
+    return [tuple(C.judged(c, d, found)[3] for d in C._measurements(c)) for c in claims]
+
+
+def prior_pairs(prior: str = "narrow") -> pd.DataFrame:
+    """The prior ranges set against the claims of their own figure whose verdict they bound by
+    themselves, one row per pair: whether the range keeps every reading of the claim reachable.
+
+    A pair is a value whose range alone can decide a claim, whatever the rest of the scene does:
+
+    - Fig 2's heading offset and `straight`: the heading must turn through |offset| on the approach,
+      so |offset| must stay under every reading's threshold less its margin;
+    - Fig 3's obstacle side and `bends_left`: an obstacle on the route's left bends the robot right;
+    - the route's scale and `around_time`: Fig 3's bend comes at our peak time times the scale (the
+      robot flies the same route, longer or shorter), which must stay in every reading's window;
+    - the obstacle's place along the route and `around_time`: likewise, in proportion to it;
+    - the route's scale and `reaches`: Fig 2's arrival time times the scale must stay within t_f.
+    """
+    prior = choice("prior", prior, PRIORS_NAMES)
+    priors = {p["name"]: p for p in read_priors("kelly", prior=prior)}
+    kinds = C.read_kinds()
+    rows = kelly_setups.kelly_rows()
+    chosen = {p["name"]: p["chosen"] for p in priors.values()}
+    found = {}
+    for e in ("fig02", "fig03"):
+        setup = kelly_setups.kelly_setup(e, kelly_setups.scene_overrides(rows[e], _applying(list(priors.values()), chosen, e), e), rows=rows)
+        found[e] = kelly_metrics(kelly_compiled.trajectory(setup), setup, read_settings(SETTINGS, "kelly"))
+
+    def windows(kind):
+        k = kinds[(kind, "kelly")]
+        return [k, *k["readings"]]
+
+    out = []
+    h = priors["heading_offset_deg"]
+    limit = min(r["threshold"] * (1 - r["margin"]) for r in windows("straight"))
+    out.append(dict(name="heading_offset_deg", kind="straight", range=f"[{h['low']:g}, {h['high']:g}]",
+                    needs=f"|offset| <= {limit:g} deg", ok=max(abs(h["low"]), abs(h["high"])) <= limit))
+    o = priors["obstacle_lateral"]
+    out.append(dict(name="obstacle_lateral", kind="bends_left", range=f"[{o['low']:g}, {o['high']:g}]",
+                    needs="< 0 m (the route's right)", ok=o["high"] < 0))
+    peak = found["fig03"]["time_of_peak_right_lead"]
+    lo, hi = max(w["threshold"][0] for w in windows("around_time")), min(w["threshold"][1] for w in windows("around_time"))
+    r = priors["route_scale"]
+    out.append(dict(name="route_scale", kind="around_time", range=f"[{r['low']:g}, {r['high']:g}]",
+                    needs=f"{C.sig(peak, 3):g} s x scale in [{lo:g}, {hi:g}] s",
+                    ok=lo <= peak * r["low"] and peak * r["high"] <= hi))
+    a = priors["obstacle_along"]
+    ours = a["chosen"]
+    out.append(dict(name="obstacle_along", kind="around_time", range=f"[{a['low']:g}, {a['high']:g}]",
+                    needs=f"{C.sig(peak, 3):g} s x share / {ours:g} in [{lo:g}, {hi:g}] s",
+                    ok=lo <= peak * a["low"] / ours and peak * a["high"] / ours <= hi))
+    arrival, t_final = found["fig02"]["arrival_time"], rows["fig02"]["t_final"]
+    out.append(dict(name="route_scale", kind="reaches", range=f"[{r['low']:g}, {r['high']:g}]",
+                    needs=f"{C.sig(arrival, 3):g} s x scale <= t_f = {t_final:g} s", ok=arrival * r["high"] <= t_final))
+    table = pd.DataFrame(out)
+    table.insert(0, "prior", prior)
+    return table
+
+
+def solo_failures(model: str, prior: str = "narrow", points: int = 3) -> pd.DataFrame:
+    """Claims that one unstated value makes fail by itself: every value at our chosen one but one,
+    which takes `points` values across its `prior` range (its ends included); a claim that holds at
+    our values and fails at one of those is listed, with the value and where. Empty when no range of
+    the prior can make a claim of its own figure fail alone."""
+    model = choice("model", model, PRIOR_MODELS)
+    priors = read_priors(model, prior=prior)
+    claims = _table(model)[1]
+    chosen = {p["name"]: p["chosen"] for p in priors}
+    base = judge_values(model, chosen, priors)
+    rows = []
+    for p in priors:
+        for x in np.linspace(p["low"], p["high"], points):
+            if x == p["chosen"]:
+                continue
+            got = judge_values(model, {**chosen, p["name"]: float(x)}, priors)
+            for c, b, g in zip(claims, base, got):
+                if b[0] == "holds" and g[0] == "fails":
+                    rows.append(dict(model=model, prior=prior, name=p["name"], value=C.sig(float(x), 3),
+                                     experiment=c["experiment"], claim=c["claim"], source=c["source"]))
+    return pd.DataFrame(rows, columns=["model", "prior", "name", "value", "experiment", "claim", "source"])
 
 
 def support(model: str, draws: int, *, mode: str = "unstated", seed: int = 0, spread: float = 0.05,
-            workers: int = 2, client=None, progress=None) -> pd.DataFrame:
+            prior: str = "broad", workers: int = 2, client=None, progress=None, with_drivers: bool = False):
     """Each claim of `model`'s table judged in `draws` draws: the share in which it holds, with a
     Wilson 95 % interval, and the verdict at our geometry (`verdict`, the table's recorded one).
 
-    mode "unstated" draws the values of `data/unstated_priors.csv`; "perturbed" scales the stated
-    magnitudes (`STATED`, the paper's two tables only) by independent factors in [1 - spread, 1 + spread].
+    mode "unstated" draws the values of `data/unstated_priors.csv` from their `prior` range ("narrow"
+    or "broad"); "perturbed" scales the stated magnitudes (`STATED`, the paper's two tables only) by
+    independent factors in [1 - spread, 1 + spread]. `readings` gives the share under each of the
+    claim's other readings, `robust_share` the share of draws in which every reading agrees. With
+    `with_drivers` (mode "unstated"), also each claim's main driver (`drivers`): (table, drivers).
     """
     model = choice("model", model, PRIOR_MODELS)
     mode = choice("mode", mode, MODES)
+    prior = choice("prior", prior, PRIORS_NAMES)
     if mode == "perturbed" and model not in STATED:
         raise ValueError(f"mode 'perturbed' scales the paper's stated values: model must be one of "
                          f"{tuple(STATED)}, got {model!r}")
@@ -173,18 +281,94 @@ def support(model: str, draws: int, *, mode: str = "unstated", seed: int = 0, sp
     if not 0.0 < float(spread) < 1.0:
         raise ValueError(f"spread must be in (0, 1), got {spread!r}")
     claims = _table(model)[1]
-    tasks = [(model, mode, seed + i, float(spread)) for i in range(draws)]
+    tasks = [(model, mode, seed + i, float(spread), prior) for i in range(draws)]
     verdicts = map_tasks(judge_draw, tasks, client=client, workers=workers, progress=progress,
-                         label=f"{model} {mode}", unit="draw")
-    held = {(c["experiment"], c["claim"]): [v[i] == "holds" for v in verdicts]
+                         label=f"{model} {mode}" + (f" {prior}" if mode == "unstated" else ""), unit="draw")
+    held = {(c["experiment"], c["claim"]): [v[i][0] == "holds" for v in verdicts]
             for i, c in enumerate(claims)}
     out = C.support_table(held)
     out.insert(0, "model", model)
-    out.insert(3, "verdict", [c["expected"] for c in claims])
-    out.insert(4, "kind", [c["kind"] for c in claims])
-    out.insert(5, "cls", [c["cls"] for c in claims])
+    out.insert(1, "prior", prior if mode == "unstated" else "stated ±5 %")
+    out.insert(4, "source", [c["source"] for c in claims])
+    out.insert(5, "verdict", [c["expected"] for c in claims])
+    out.insert(6, "kind", [c["kind"] for c in claims])
+    out.insert(7, "cls", [c["cls"] for c in claims])
     out["typical"] = [typical(v, f) for v, f in zip(out["verdict"], out["holds_fraction"])]
-    return out
+    out["readings"] = [_readings_support(c, [v[i] for v in verdicts]) for i, c in enumerate(claims)]
+    out["robust_share"] = [round(float(np.mean([len(set(v[i])) == 1 for v in verdicts])), 3)
+                           for i in range(len(claims))]
+    if not with_drivers:
+        return out
+    if mode != "unstated":
+        raise ValueError("drivers are found for the unstated values (mode 'unstated')")
+    priors = read_priors(model, prior=prior)
+    values = [draw_values(priors, seed + i) for i in range(draws)]
+    return out, drivers(model, prior, claims, [[v[i][0] == "holds" for v in verdicts] for i in range(len(claims))],
+                        values, priors)
+
+
+def _readings_support(c: dict, verdicts: list) -> str:
+    """'name share [low, high]' for each of a claim's other readings, from its per-draw verdicts."""
+    parts = []
+    for j, d in enumerate(C._measurements(c)[1:], start=1):
+        k = sum(v[j] == "holds" for v in verdicts)
+        low, high = C.wilson(k, len(verdicts))
+        parts.append(f"{d['reading']} {k / len(verdicts):.3f} [{low:.3f}, {high:.3f}]")
+    return "; ".join(parts) or "-"
+
+
+def main_driver(flags: list, values: list, names: list, min_share: float = 0.1) -> dict:
+    """The drawn value that most changes whether a claim holds, found from its draws.
+
+    For each name, the draws are sorted by its value; the holds fraction of the lowest third is set
+    against that of the highest third, and the name whose two differ most is the driver (ties: the
+    first name). Its flip is the single cut of its values (keeping at least `min_share` of the draws
+    on each side) whose two sides' holds fractions differ most: the claim holds in `below` of the
+    draws under the cut and in `above` of those over it.
+
+    >>> d = main_driver([True] * 5 + [False] * 5, [dict(a=float(i), b=float(i % 2)) for i in range(10)], ["a", "b"])
+    >>> d["driver"], d["cut"], d["below"], d["above"]
+    ('a', 4.5, 1.0, 0.0)
+    """
+    flags = np.asarray(flags, dtype=float)
+    n = len(flags)
+    best = dict(driver="-", low_third=float("nan"), high_third=float("nan"), cut=float("nan"),
+                below=float("nan"), above=float("nan"), effect=0.0)
+    third = max(1, n // 3)
+    for name in names:
+        x = np.array([v[name] for v in values])
+        if x.min() == x.max():
+            continue   # a value the prior holds fixed (a range of one point) drives nothing
+        order = np.argsort(x, kind="stable")
+        low, high = flags[order[:third]].mean(), flags[order[-third:]].mean()
+        if abs(high - low) > best["effect"] + 1e-12:
+            xs, fs = x[order], flags[order]
+            cum = np.cumsum(fs)
+            k_min = max(1, int(np.ceil(min_share * n)))
+            gap, at = -1.0, None
+            for k in range(k_min, n - k_min + 1):
+                if xs[k - 1] == xs[min(k, n - 1)]:
+                    continue
+                b, a = cum[k - 1] / k, (cum[-1] - cum[k - 1]) / (n - k)
+                if abs(b - a) > gap:
+                    gap, at = abs(b - a), k
+            cut = 0.5 * (xs[at - 1] + xs[at]) if at is not None else float("nan")
+            best = dict(driver=name, low_third=round(float(low), 3), high_third=round(float(high), 3),
+                        cut=C.sig(cut, 3), below=round(float(cum[at - 1] / at), 3) if at else float("nan"),
+                        above=round(float((cum[-1] - cum[at - 1]) / (n - at)), 3) if at else float("nan"),
+                        effect=round(float(abs(high - low)), 3))
+    return best
+
+
+def drivers(model: str, prior: str, claims: list, flags: list, values: list, priors: list) -> pd.DataFrame:
+    """Each claim's main driver among the values drawn for its experiment or its reference."""
+    rows = []
+    for c, f in zip(claims, flags):
+        exps = {c["experiment"], c["reference"]} - {""}
+        names = [p["name"] for p in priors if p["applies"] is None or exps & p["applies"]]
+        rows.append(dict(model=model, prior=prior, experiment=c["experiment"], claim=c["claim"],
+                         source=c["source"], holds_fraction=round(float(np.mean(f)), 3), **main_driver(f, values, names)))
+    return pd.DataFrame(rows)
 
 
 def typical(verdict: str, fraction: float) -> str:
@@ -209,27 +393,56 @@ def read_support(path=SUPPORT) -> pd.DataFrame:
     return pd.read_csv(path)
 
 
-def check_parameters(draws, robustness_draws, seed, workers, write_dir) -> tuple:
+def check_parameters(draws, robustness_draws, seed, workers, write_dir, scheduler=None) -> tuple:
     """Notebook 07's parameters, checked before anything runs: numbers of draws >= 0 (0: read the
-    committed tables), a seed >= 0, workers >= 1, and write_dir None or a folder name."""
+    committed tables), a seed >= 0, workers >= 1, write_dir None or a folder name, and scheduler None
+    or a Dask scheduler's address ("tcp://host:8786")."""
+    check_scheduler(scheduler)
     return (whole_number("draws", draws, 0), whole_number("robustness_draws", robustness_draws, 0),
-            whole_number("seed", seed, 0), positive_int("workers", workers), folder("write_dir", write_dir))
+            whole_number("seed", seed, 0), positive_int("workers", workers), folder("write_dir", write_dir),
+            scheduler)
 
 
-def study(kind: str, draws: int, *, seed: int = 0, workers: int = 2, write_dir=None, progress=None):
-    """The support study (kind "unstated") or the ±5 % study ("perturbed") of both models: computed
-    with `draws` draws (and written to `write_dir` when given), or, with draws = 0, the committed
-    table of `data/` (claim_support.csv, claim_robustness.csv) that `make figures` computed."""
+def study(kind: str, draws: int, *, seed: int = 0, workers: int = 2, write_dir=None, progress=None,
+          client=None):
+    """The support study (kind "unstated", under both priors) or the ±5 % study ("perturbed") of both
+    models: computed with `draws` draws (and written to `write_dir` when given), or, with draws = 0,
+    the committed tables of `data/` (claim_support.csv and claim_drivers.csv, claim_robustness.csv)
+    that `make figures` computed. Kind "unstated" returns (support, drivers); "perturbed" the table.
+    `client` runs the draws on a Dask cluster."""
     kind = choice("kind", kind, MODES)
     path = SUPPORT if kind == "unstated" else ROBUSTNESS
     if draws == 0:
-        return read_support(path)
-    tables = [support(m, draws, mode=kind, seed=seed, workers=workers, progress=progress) for m in MODELS]
+        return (read_support(path), read_support(DRIVERS)) if kind == "unstated" else read_support(path)
+    if kind == "perturbed":
+        tables = [support(m, draws, mode=kind, seed=seed, workers=workers, progress=progress, client=client)
+                  for m in MODELS]
+        if write_dir is not None:
+            write_support(tables, Path(write_dir) / path.name)
+        return pd.concat(tables, ignore_index=True)
+    found = [support(m, draws, seed=seed, prior=prior, workers=workers, progress=progress, client=client,
+                     with_drivers=True) for prior in PRIORS_NAMES for m in MODELS]
+    tables, driver_tables = [t for t, _ in found], [d for _, d in found]
     if write_dir is not None:
         write_support(tables, Path(write_dir) / path.name)
-    return pd.concat(tables, ignore_index=True)
+        write_support(driver_tables, Path(write_dir) / DRIVERS.name)
+    return pd.concat(tables, ignore_index=True), pd.concat(driver_tables, ignore_index=True)
+
+
+def both_priors(table: pd.DataFrame) -> pd.DataFrame:
+    """One row per claim with its support under each prior side by side (narrow, broad)."""
+    keys = ["model", "experiment", "claim", "source", "verdict", "kind"]
+    n = table[table["prior"] == "narrow"].set_index(keys)
+    b = table[table["prior"] == "broad"].set_index(keys)
+    out = pd.DataFrame(index=n.index)
+    for name, t in (("narrow", n), ("broad", b)):
+        out[name] = [f"{f:.3f} [{lo:.3f}, {hi:.3f}]" for f, lo, hi in zip(t["holds_fraction"], t["ci_low"], t["ci_high"])]
+    out["narrow_fraction"] = n["holds_fraction"]
+    out["typical (narrow)"] = n["typical"]
+    out["typical (broad)"] = b["typical"].reindex(n.index)
+    return out.reset_index()
 
 
 def lowest(table: pd.DataFrame, n: int = 10) -> pd.DataFrame:
     """The n claims with the lowest support (ties: the narrower interval's first)."""
-    return table.sort_values(["holds_fraction", "ci_high", "model", "experiment"]).head(n)
+    return table.sort_values(["holds_fraction", "ci_high", "model", "experiment"], kind="stable").head(n)

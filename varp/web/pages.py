@@ -34,10 +34,10 @@ PAPER_FIGURES = tuple(f"fig{n:02d}" for n in range(2, 21))
 #: The tables whose rows make the paper's figures, and the notebook that runs them.
 EXPERIMENT_TABLES = {"kelly_experiments": "03_kelly_experiments", "sphere_experiments": "04_sphere_mvarp"}
 #: A claims table's model in data/claim_kinds.csv, where it is not the table's own name.
-CLAIM_MODELS = {"attitude": "so3", "corridor": "kelly"}
+CLAIM_MODELS = {"attitude": "so3", "corridor": "kelly", "numerics": "numerics"}
 #: The notebook that judges each claims table.
 CLAIM_NOTEBOOKS = {"kelly": "03", "sphere": "04", "swarm": "01", "fleet": "08", "sphere_fleet": "08",
-                   "attitude": "09", "energy": "09", "corridor": "06"}
+                   "attitude": "09", "energy": "09", "corridor": "06", "numerics": "05"}
 VERDICT_ORDER = ("holds", "fails", "inconclusive", "holds by construction", "fails by construction")
 
 
@@ -62,10 +62,15 @@ def captions(data=DATA) -> dict:
 
 
 def support_of(data=DATA) -> dict:
-    """{(experiment, claim): 'share [ci_low, ci_high], typical'} from data/claim_support.csv."""
-    return {(r["experiment"], r["claim"]): f"{float(r['holds_fraction']):.2f} [{float(r['ci_low']):.2f}, "
-            f"{float(r['ci_high']):.2f}]" + (f", {r['typical']}" if r["typical"] not in ("", "-") else "")
-            for r in read_rows(Path(data) / "claim_support.csv")}
+    """{(experiment, claim): 'narrow share [ci_low, ci_high], typical; broad ...'} from
+    data/claim_support.csv (one row per claim and prior)."""
+    out = {}
+    for r in read_rows(Path(data) / "claim_support.csv"):
+        text = (f"{r['prior']} {float(r['holds_fraction']):.2f} [{float(r['ci_low']):.2f}, "
+                f"{float(r['ci_high']):.2f}]" + (f", {r['typical']}" if r["typical"] not in ("", "-") else ""))
+        key = (r["experiment"], r["claim"])
+        out[key] = f"{out[key]}; {text}" if key in out else text
+    return out
 
 
 def claims_records(data=DATA) -> list[dict]:
@@ -246,13 +251,16 @@ def index_page(notebooks=NOTEBOOKS) -> str:
              f"- {link('gallery.html', 'The gallery')}: Figures 2–20 beside the paper's captions and our verdicts",
              f"- {link('claims.html', 'The claims')}: every claim with its verdict and support, to filter and sort",
              f"- {link('tables/index.html', 'The data tables')}: every table of `data/`, each row with an anchor",
+             f"- {link('docs/developers.html', 'For developers')}: the layout of the code, the tests, the build, "
+             "the speed, the dependencies, and what we found beyond the paper",
              "", "## Chapters", ""]
     lines += [f"{n}. {link('notebooks/' + nb.stem + '.html', md_title(t))}"
               for n, (nb, t) in enumerate(zip(chapters, titles), start=1)]
     lines += ["", "```{toctree}", ":hidden:", ":caption: Chapters", ""]
     lines += [f"notebooks/{nb.stem}" for nb in chapters]
     lines += ["```", "", "```{toctree}", ":hidden:", ":caption: The results", "", "gallery", "claims",
-              "tables/index", "```", ""]
+              "tables/index", "```", "", "```{toctree}", ":hidden:", ":caption: For developers", "",
+              "docs/developers", "```", ""]
     return "\n".join(lines)
 
 

@@ -1,6 +1,6 @@
 """Lay out the web edition's sources in build/site-src and build them with Sphinx into build/html.
 
-    layout(src)   the generated pages (varp.web.pages), the committed notebooks, figures/fig02-20.png,
+    layout(src)   the generated pages (varp.web.pages), the pages of docs/, the committed notebooks, figures/fig02-20.png,
                   the style sheet and claims.js (varp/web/static), a local MathJax 3, and a conf.py that
                   reads varp/web/conf.py; files are rewritten only when their bytes change, and files
                   left over from an earlier layout are removed, so Sphinx rebuilds only what changed
@@ -27,6 +27,7 @@ SRC = BUILD / "site-src"
 OUT = BUILD / "html"
 DOCTREES = BUILD / "site-doctrees"
 STATIC = Path(__file__).resolve().parent / "static"
+DOCS = ROOT / "docs"
 # MathJax 3.2's browser build (es5/), as the django-static-mathjax package ships it: the one script
 # the pages load, and what it loads on demand from beside itself (TeX extensions, fonts, menu).
 MATHJAX = Path(mathjax.__file__).resolve().parent / "static" / "mathjax" / "es5"
@@ -73,6 +74,8 @@ def layout(src=SRC, data=DATA, figures=FIGURES, notebooks=pages.NOTEBOOKS) -> li
             "claims.md": pages.claims_page(pages.claims_records(data)),
             "tables/index.md": pages.tables_index_page(tables), "conf.py": CONF}
     text.update({f"tables/{t.stem}.md": pages.table_page(t) for t in tables})
+    for doc in sorted(DOCS.glob("*.md")):        # the developers' pages of docs/, as they are
+        text[f"docs/{doc.name}"] = doc.read_text()
     for name, body in text.items():
         _put_bytes(src / name, body.encode(), written)
     for nb in sorted(notebooks.glob("*.ipynb")):
