@@ -23,7 +23,8 @@ TABLES = {"kelly": DATA / "kelly_claims.csv", "sphere": DATA / "sphere_claims.cs
           "sphere_fleet": DATA / "sphere_fleet_claims.csv", "so3": DATA / "attitude_claims.csv",
           "energy": DATA / "energy_claims.csv"}
 #: Tables whose model is also another table's (read with that model's kinds).
-MORE_TABLES = [("kelly", DATA / "corridor_claims.csv"), ("numerics", DATA / "numerics_claims.csv")]
+MORE_TABLES = [("kelly", DATA / "corridor_claims.csv"), ("numerics", DATA / "numerics_claims.csv"),
+               ("profile", DATA / "profile_claims.csv")]
 ALL_TABLES = [*TABLES.items(), *MORE_TABLES]
 
 

@@ -14,6 +14,17 @@ positive where the source attracts. In the plane, grad V = sum_j dV/dd(d_j) (z -
 
 A `Source` is a target (C_a > 0), an obstacle (C_r > 0) or both, at a point of the model's space.
 
+Section 2.1 says that the qualitative results "are independent of the explicit expression of the
+interaction potential". To test it, a source may take another profile of the same ranges: with the
+exponent `p`,
+
+    V(d) = -C_a exp(-(d / l_a)^p) + C_r exp(-(d / l_r)^p),
+    dV/dd = (C_a / l_a) p (d / l_a)^(p-1) exp(-(d / l_a)^p) - (C_r / l_r) p (d / l_r)^(p-1) exp(-(d / l_r)^p),
+
+p = 1 the paper's exponential (the default, computed as above to the bit), p = 2 a Gaussian whose pit
+and spike fall to 1/e at the same l_a and l_r. The compiled loops run p = 1 only and refuse others
+(`exponential_only`); the models' own `simulate` run any p.
+
 >>> target = Source((12.0, 12.0), Ca=4.0, la=5.0)
 >>> round(float(potential([target], [12.0, 12.0])), 6)
 -4.0
@@ -27,7 +38,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from ._checks import MAX_MAGNITUDE, finite_array, finite_real, finite_vector, nonnegative
+from ._checks import MAX_MAGNITUDE, finite_array, finite_real, finite_vector, nonnegative, positive
 
 
 #: The experiment tables' columns of a target's and of the obstacles' magnitudes and lengths, the
@@ -59,17 +70,19 @@ class Source:
     la: float = 1.0
     Cr: float = 0.0
     lr: float = 1.0
+    p: float = 1.0
 
     def __post_init__(self):
         pos = tuple(float(c) for c in finite_vector("Source.position", self.position))
         object.__setattr__(self, "position", pos)
+        object.__setattr__(self, "p", positive("Source.p", self.p))
         checked = check_magnitudes(self.Ca, self.la, self.Cr, self.lr,
                                    names=("Source.Ca", "Source.la", "Source.Cr", "Source.lr"))
         for name, value in zip(("Ca", "la", "Cr", "lr"), checked):
             object.__setattr__(self, name, value)
 
     @classmethod
-    def named(cls, position, Ca=0.0, la=1.0, Cr=0.0, lr=1.0, *, names, where: str = "") -> "Source":
+    def named(cls, position, Ca=0.0, la=1.0, Cr=0.0, lr=1.0, *, names, where: str = "", p=1.0) -> "Source":
         """A Source whose bad magnitude or length is refused under the caller's names (a table's
         columns, `lr_O`, after the prefix `where`) instead of the field's (`Source.lr`).
 
@@ -79,7 +92,7 @@ class Source:
         ValueError: fig03: lr_O must be > 0 where Cr_O = 3.0 is non-zero, got -1.0
         """
         check_magnitudes(Ca, la, Cr, lr, names, where)
-        return cls(position, Ca=Ca, la=la, Cr=Cr, lr=lr)
+        return cls(position, Ca=Ca, la=la, Cr=Cr, lr=lr, p=p)
 
     @property
     def is_target(self) -> bool:
@@ -185,26 +198,51 @@ def check_sources(sources: Iterable[Source], dim: int | None = None, name: str =
     return sources
 
 
-def profile(d, Ca: float, la: float, Cr: float = 0.0, lr: float = 1.0):
-    """One source's potential at distance d: V(d) = -C_a e^{-d/l_a} + C_r e^{-d/l_r} (eqs 2, 4, 40)."""
+def decay(d, length: float, p: float = 1.0):
+    """exp(-(d / l)^p): the profile's shape, exp(-d / l) for the paper's p = 1 (computed so, to the bit)."""
+    return np.exp(-d / length) if p == 1.0 else np.exp(-(d / length) ** p)
+
+
+def decay_slope(d, length: float, p: float = 1.0):
+    """-l d/dd exp(-(d / l)^p) = p (d / l)^(p-1) exp(-(d / l)^p): exp(-d / l) for p = 1."""
+    return np.exp(-d / length) if p == 1.0 else p * (d / length) ** (p - 1.0) * np.exp(-(d / length) ** p)
+
+
+def profile(d, Ca: float, la: float, Cr: float = 0.0, lr: float = 1.0, p: float = 1.0):
+    """One source's potential at distance d: V(d) = -C_a e^{-d/l_a} + C_r e^{-d/l_r} (eqs 2, 4, 40);
+    with another exponent p, -C_a e^{-(d/l_a)^p} + C_r e^{-(d/l_r)^p}.
+
+    >>> float(profile(1.0, 1.0, 1.0, p=2.0)) == -math.exp(-1.0) == float(profile(1.0, 1.0, 1.0))
+    True
+    """
     d = np.asarray(d, dtype=float)
     v = np.zeros_like(d)
     if Ca != 0.0:
-        v = v - Ca * np.exp(-d / la)
+        v = v - Ca * decay(d, la, p)
     if Cr != 0.0:
-        v = v + Cr * np.exp(-d / lr)
+        v = v + Cr * decay(d, lr, p)
     return v
 
 
-def profile_slope(d, Ca: float, la: float, Cr: float = 0.0, lr: float = 1.0):
-    """dV/dd = (C_a/l_a) e^{-d/l_a} - (C_r/l_r) e^{-d/l_r}, the bracket of eqs 7, 20-21 and 42."""
+def profile_slope(d, Ca: float, la: float, Cr: float = 0.0, lr: float = 1.0, p: float = 1.0):
+    """dV/dd = (C_a/l_a) e^{-d/l_a} - (C_r/l_r) e^{-d/l_r}, the bracket of eqs 7, 20-21 and 42 (with
+    another exponent p, each exponential times p (d/l)^(p-1) with (d/l)^p in it)."""
     d = np.asarray(d, dtype=float)
     s = np.zeros_like(d)
     if Ca != 0.0:
-        s = s + (Ca / la) * np.exp(-d / la)
+        s = s + (Ca / la) * decay_slope(d, la, p)
     if Cr != 0.0:
-        s = s - (Cr / lr) * np.exp(-d / lr)
+        s = s - (Cr / lr) * decay_slope(d, lr, p)
     return s
+
+
+def exponential_only(sources, where: str) -> None:
+    """Refuse a source of another profile than the paper's exponential (p != 1): the compiled loops
+    of varp run eq 4's exponentials only."""
+    for s in sources:
+        if s.p != 1.0:
+            raise ValueError(f"{where}: a source with profile exponent p = {s.p!r} (the paper's is 1); the "
+                             "compiled loops run the exponential profile only: use the model's simulate")
 
 
 def _points(points, sources) -> np.ndarray:
@@ -228,7 +266,7 @@ def potential(sources: Sequence[Source], points) -> np.ndarray:
     pts = _points(points, sources)
     total = np.zeros(pts.shape[:-1])
     for s in sources:
-        total = total + profile(_distance(pts, s.position), s.Ca, s.la, s.Cr, s.lr)
+        total = total + profile(_distance(pts, s.position), s.Ca, s.la, s.Cr, s.lr, s.p)
     return total
 
 
@@ -256,7 +294,7 @@ def gradient(sources: Sequence[Source], points) -> np.ndarray:
     for s in sources:
         diff = pts - np.asarray(s.position)
         d = np.linalg.norm(diff, axis=-1)
-        slope = profile_slope(d, s.Ca, s.la, s.Cr, s.lr)
+        slope = profile_slope(d, s.Ca, s.la, s.Cr, s.lr, s.p)
         with np.errstate(invalid="ignore", divide="ignore"):
             factor = np.where(d > 0.0, slope / np.where(d > 0.0, d, 1.0), 0.0)
         grad = grad + factor[..., None] * diff
@@ -264,9 +302,10 @@ def gradient(sources: Sequence[Source], points) -> np.ndarray:
 
 
 def planar_terms(sources: Sequence[Source]) -> tuple:
-    """Sources flattened for the scalar fast path: ((q_x, q_y, ((C/l, l), ...)), ...)."""
+    """Sources flattened for the scalar fast path: ((q_x, q_y, ((C/l, l), ...)), ...); a source of
+    another profile (p != 1) carries its exponent last: (q_x, q_y, pairs, p)."""
     sources = check_sources(sources, dim=2)
-    return tuple((s.position[0], s.position[1], s.terms()) for s in sources)
+    return tuple((s.position[0], s.position[1], s.terms()) + ((s.p,) if s.p != 1.0 else ()) for s in sources)
 
 
 def planar_gradient(terms: tuple, x: float, y: float) -> tuple[float, float]:
@@ -278,15 +317,22 @@ def planar_gradient(terms: tuple, x: float, y: float) -> tuple[float, float]:
     gx = 0.0
     gy = 0.0
     exp = math.exp
-    for qx, qy, pairs in terms:
+    for term in terms:
+        qx, qy, pairs = term[:3]
         dx = x - qx
         dy = y - qy
         d = math.sqrt(dx * dx + dy * dy)
         if d == 0.0:
             continue
         slope = 0.0
-        for c_over_l, length in pairs:
-            slope += c_over_l * exp(-d / length)
+        if len(term) == 3:                      # the paper's exponential
+            for c_over_l, length in pairs:
+                slope += c_over_l * exp(-d / length)
+        else:                                   # another exponent p (section 2.1's other forms)
+            p = term[3]
+            for c_over_l, length in pairs:
+                r = d / length
+                slope += c_over_l * p * r ** (p - 1.0) * exp(-r ** p)
         f = slope / d
         gx += f * dx
         gy += f * dy

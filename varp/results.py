@@ -36,11 +36,12 @@ from .studies import integrators as N
 README = ROOT / "README.md"
 BEGIN, END = "<!-- results -->", "<!-- /results -->"
 #: Each claims table and the model whose kinds it reads (as notebook 07 lists them).
-TABLES = {"kelly": "kelly", "sphere": "sphere", "swarm": "swarm", "numerics": "numerics", "fleet": "fleet",
+TABLES = {"kelly": "kelly", "sphere": "sphere", "swarm": "swarm", "numerics": "numerics", "profile": "profile",
+          "fleet": "fleet",
           "sphere_fleet": "sphere_fleet", "attitude": "so3", "energy": "energy", "corridor": "kelly"}
 #: The notebook that judges each table, for the links.
 NOTEBOOK = {"kelly": "03_kelly_experiments", "sphere": "04_sphere_mvarp", "swarm": "01_levine_swarm",
-            "numerics": "05_numerical_study", "fleet": "08_cooperative_varp", "sphere_fleet": "08_cooperative_varp",
+            "numerics": "05_numerical_study", "profile": "07_unstated_parameters", "fleet": "08_cooperative_varp", "sphere_fleet": "08_cooperative_varp",
             "attitude": "09_lie_groups_and_energy", "energy": "09_lie_groups_and_energy", "corridor": "06_maps"}
 
 

@@ -36,7 +36,7 @@ from numba import njit
 
 from .. import batch as B
 from .._checks import non_finite_state, positive
-from ..potentials import check_sources, slope_columns
+from ..potentials import check_sources, exponential_only, slope_columns
 from . import model
 from .setups import KellySetup
 
@@ -266,6 +266,7 @@ def robot_array(robot) -> np.ndarray:
 
 def source_row(source) -> tuple:
     """A Source as a row of a compiled loop's source table: (q_x, q_y, k_a, l_a, k_r, l_r)."""
+    exponential_only((source,), "kelly.compiled")
     return (source.position[0], source.position[1], *slope_columns(source.Ca, source.la, source.Cr, source.lr))
 
 
@@ -281,6 +282,7 @@ def _kelly_arrays(setup, vary: dict, n: int):
     """Initial states (n, 6), alpha (n,) and source tables (n, S, 6) of a Kelly batch."""
     B.check_batch_memory(n, len(setup.sources), 6)
     check_sources(setup.sources, dim=2)
+    exponential_only(setup.sources, f"kelly.compiled (experiment {setup.experiment})")
     where = f"kelly.compiled.batch (experiment {setup.experiment})"
     alpha = B.column(vary, "alpha", setup.alpha, n)
     if np.any(alpha <= 0.0):

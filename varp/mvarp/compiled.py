@@ -31,7 +31,7 @@ from .. import batch as B
 from .._checks import check_stable_step, non_finite_state, nonnegative, positive, positive_int
 from ..manifolds import Sphere, aimed_velocity, latlon_to_point
 from ..manifolds.compiled import s2_dist, s2_exp, s2_log, s2_transport
-from ..potentials import slope_columns
+from ..potentials import exponential_only, slope_columns
 from .model import METHODS, check_run, columns
 from .setups import SphereSetup
 
@@ -213,6 +213,7 @@ def _sphere_arrays(setup, vary: dict, n: int):
     """Initial points and velocities (n, 3), alpha (n,) and source tables (n, S, 7) of an S^2 batch."""
     B.check_batch_memory(n, len(setup.sources), 7)
     where = f"mvarp.compiled.batch (panel {setup.panel})"
+    exponential_only(setup.sources, where)
     S2 = setup.manifold
     if not (isinstance(S2, Sphere) and S2.dim == 2):
         raise ValueError(f"{where}: the compiled batch runs on Sphere(2), got {S2!r}")

@@ -85,22 +85,29 @@ class ControlField:
         self.terms = _check_terms(manifold, terms)
         k = manifold.ambient_dim
         self.Q = np.array([s.position for s in self.sources], dtype=float).reshape(-1, k)
-        owner, coef, length = [], [], []
+        owner, coef, length, power = [], [], [], []
         for j, s in enumerate(self.sources):
             for c_over_l, ell in s.terms():
                 owner.append(j)
                 coef.append(c_over_l)
                 length.append(ell)
+                power.append(s.p)
         self._owner = np.array(owner, dtype=int)
         self._coef = np.array(coef, dtype=float)
         self._inv_length = 1.0 / np.array(length, dtype=float) if length else np.zeros(0)
+        self._p = np.array(power, dtype=float)
+        self._exponential = bool(np.all(self._p == 1.0))   # the paper's profile: eq 42 as written
         self._n = len(self.sources)
 
     def slopes(self, d) -> np.ndarray:
         """dV_j/dd at the distances d_j (shape (N,)): positive where source j attracts."""
         if self._n == 0:
             return np.zeros(0)
-        terms = self._coef * np.exp(-d[self._owner] * self._inv_length)
+        if self._exponential:
+            terms = self._coef * np.exp(-d[self._owner] * self._inv_length)
+        else:                                   # another exponent p (varp.potentials.decay_slope)
+            r = d[self._owner] * self._inv_length
+            terms = self._coef * self._p * r ** (self._p - 1.0) * np.exp(-r ** self._p)
         return np.bincount(self._owner, weights=terms, minlength=self._n)
 
     def potential_force(self, x) -> np.ndarray:

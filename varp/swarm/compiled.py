@@ -20,7 +20,18 @@ from numba import njit
 
 
 @njit(cache=True, nogil=True)
-def _potential_forces(x, k_a, l_a, k_r, l_r, force):
+def _slope(d, k_a, l_a, k_r, l_r, p):
+    """dV/dd of eq 2 at d, > 0 where it attracts; with another exponent p (section 2.1's other forms,
+    `varp.potentials.decay_slope`) each exponential takes p (d/l)^(p-1) and (d/l)^p."""
+    if p == 1.0:
+        return k_a * math.exp(-d / l_a) + k_r * math.exp(-d / l_r)
+    ra = d / l_a
+    rr = d / l_r
+    return k_a * p * ra ** (p - 1.0) * math.exp(-ra ** p) + k_r * p * rr ** (p - 1.0) * math.exp(-rr ** p)
+
+
+@njit(cache=True, nogil=True)
+def _potential_forces(x, k_a, l_a, k_r, l_r, force, p=1.0):
     """force[i] = -grad_i V (eq 2), each pair once: the force on i from j is minus the one on j from i."""
     n = x.shape[0]
     for i in range(n):
@@ -37,7 +48,7 @@ def _potential_forces(x, k_a, l_a, k_r, l_r, force):
             d = math.sqrt(dx * dx + dy * dy)
             if d == 0.0:  # coincident particles: no direction, no force (as potentials.gradient)
                 continue
-            slope = k_a * math.exp(-d / l_a) + k_r * math.exp(-d / l_r)  # dV/dd, > 0 attracts
+            slope = _slope(d, k_a, l_a, k_r, l_r, p)  # dV/dd, > 0 attracts
             g = slope / d
             fxi -= g * dx
             fyi -= g * dy
@@ -48,14 +59,14 @@ def _potential_forces(x, k_a, l_a, k_r, l_r, force):
 
 
 @njit(cache=True, nogil=True)
-def _pair(x, i, j, k_a, l_a, k_r, l_r, cutoff, force):
+def _pair(x, i, j, k_a, l_a, k_r, l_r, cutoff, force, p=1.0):
     """Add the pair force of i and j (eq 2) to both when they are closer than `cutoff` (and apart)."""
     dx = x[i, 0] - x[j, 0]
     dy = x[i, 1] - x[j, 1]
     d = math.sqrt(dx * dx + dy * dy)
     if d == 0.0 or d >= cutoff:
         return
-    g = (k_a * math.exp(-d / l_a) + k_r * math.exp(-d / l_r)) / d
+    g = _slope(d, k_a, l_a, k_r, l_r, p) / d
     force[i, 0] -= g * dx
     force[i, 1] -= g * dy
     force[j, 0] += g * dx
@@ -72,7 +83,7 @@ def _bucket(value, cutoff, buckets):
 
 
 @njit(cache=True, nogil=True)
-def _cutoff_forces(x, k_a, l_a, k_r, l_r, cutoff, force, head, following):
+def _cutoff_forces(x, k_a, l_a, k_r, l_r, cutoff, force, head, following, p=1.0):
     """force[i] = -grad_i V (eq 2) summed over the pairs closer than `cutoff`, each pair once.
 
     A cell list: particle i goes into bucket (b_x, b_y) of a `head.shape[0]`-square hashed grid of
@@ -100,12 +111,12 @@ def _cutoff_forces(x, k_a, l_a, k_r, l_r, cutoff, force, head, following):
             while i >= 0:
                 j = following[i]
                 while j >= 0:   # the rest of i's own bucket
-                    _pair(x, i, j, k_a, l_a, k_r, l_r, cutoff, force)
+                    _pair(x, i, j, k_a, l_a, k_r, l_r, cutoff, force, p)
                     j = following[j]
                 for ox, oy in ((1, 0), (1, 1), (0, 1), (-1, 1)):
                     j = head[(bx + ox) % buckets, (by + oy) % buckets]
                     while j >= 0:
-                        _pair(x, i, j, k_a, l_a, k_r, l_r, cutoff, force)
+                        _pair(x, i, j, k_a, l_a, k_r, l_r, cutoff, force, p)
                         j = following[j]
                 i = following[i]
 
@@ -120,7 +131,7 @@ def _record(x, v, xs, vs, frame):
 
 
 @njit(cache=True, nogil=True)
-def _integrate(x, v, steps, h, alpha, beta, mass, k_a, l_a, k_r, l_r, record_every, xs, vs, cutoff=0.0):
+def _integrate(x, v, steps, h, alpha, beta, mass, k_a, l_a, k_r, l_r, record_every, xs, vs, cutoff=0.0, p=1.0):
     """Semi-implicit Euler for eq 1, in place on x, v; frames into xs, vs. Returns -1, or the failing step.
 
     `cutoff` 0 sums every pair (`_potential_forces`); a length > 0 only the pairs closer than it
@@ -135,9 +146,9 @@ def _integrate(x, v, steps, h, alpha, beta, mass, k_a, l_a, k_r, l_r, record_eve
     frame = 1
     for step in range(1, steps + 1):
         if cutoff > 0.0:
-            _cutoff_forces(x, k_a, l_a, k_r, l_r, cutoff, force, head, following)
+            _cutoff_forces(x, k_a, l_a, k_r, l_r, cutoff, force, head, following, p)
         else:
-            _potential_forces(x, k_a, l_a, k_r, l_r, force)
+            _potential_forces(x, k_a, l_a, k_r, l_r, force, p)
         finite = True
         for i in range(n):
             vx = v[i, 0]

@@ -117,7 +117,7 @@ class SwarmRun:
 
 
 def simulate(x0, v0, steps, h, *, alpha, beta, Ca, la, Cr, lr, mass=1.0, record_every=1,
-             cutoff=None) -> SwarmRun:
+             cutoff=None, p=1.0) -> SwarmRun:
     """Simulate the Levine swarm (eqs 1-2) for `steps` steps of size h.
 
     Scheme: semi-implicit (symplectic) Euler, with every force taken at step n,
@@ -154,6 +154,9 @@ def simulate(x0, v0, steps, h, *, alpha, beta, Ca, la, Cr, lr, mass=1.0, record_
         None sums eq 2 over every pair; a distance r_c > 0 only over the pairs closer than r_c, found
         with a cell list (`varp.swarm.compiled._cutoff_forces`). At r_c = k max(l_a, l_r) each left-out
         term is below e^-k of its value at contact: k = 8 leaves out less than 3.4e-4 of it.
+    p : float
+        The profile's exponent (`varp.potentials`): 1 the paper's exponential of eq 2, 2 a Gaussian of
+        the same ranges (section 2.1's claim that the form does not matter).
 
     Returns
     -------
@@ -175,6 +178,7 @@ def simulate(x0, v0, steps, h, *, alpha, beta, Ca, la, Cr, lr, mass=1.0, record_
     mass = positive("mass", mass)
     record_every = positive_int("record_every", record_every)
     cutoff = 0.0 if cutoff is None else positive("cutoff", cutoff)
+    p = positive("p", p)
     Ca, la, Cr, lr = check_potential(Ca, la, Cr, lr)
     k_a, l_a, k_r, l_r = slope_terms(Ca, la, Cr, lr)
     # friction alone: v_{n+1} = (1 - h beta/m) v_n, which grows unless h < 2 m/beta
@@ -184,13 +188,13 @@ def simulate(x0, v0, steps, h, *, alpha, beta, Ca, la, Cr, lr, mass=1.0, record_
                  f"the recorded frames of {x.shape[0]} positions and velocities")
     xs = np.empty((frames,) + x.shape)
     vs = np.empty((frames,) + x.shape)
-    failed = _integrate(x, v, steps, h, alpha, beta, mass, k_a, l_a, k_r, l_r, record_every, xs, vs, cutoff)
+    failed = _integrate(x, v, steps, h, alpha, beta, mass, k_a, l_a, k_r, l_r, record_every, xs, vs, cutoff, p)
     if failed >= 0:
         bad = int(np.flatnonzero(~np.all(np.isfinite(np.hstack([x, v])), axis=1))[0])
         raise non_finite_state(MODEL, int(failed), {"particle": bad, "x": tuple(x[bad]), "v": tuple(v[bad])})
     t = np.arange(frames) * (record_every * h)
     params = dict(alpha=alpha, beta=beta, Ca=Ca, la=la, Cr=Cr, lr=lr, mass=mass, h=h,
-                  record_every=record_every, cutoff=cutoff or None)
+                  record_every=record_every, cutoff=cutoff or None, p=p)
     return SwarmRun(t=t, x=xs, v=vs, params=params)
 
 

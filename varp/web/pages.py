@@ -34,10 +34,10 @@ PAPER_FIGURES = tuple(f"fig{n:02d}" for n in range(2, 21))
 #: The tables whose rows make the paper's figures, and the notebook that runs them.
 EXPERIMENT_TABLES = {"kelly_experiments": "03_kelly_experiments", "sphere_experiments": "04_sphere_mvarp"}
 #: A claims table's model in data/claim_kinds.csv, where it is not the table's own name.
-CLAIM_MODELS = {"attitude": "so3", "corridor": "kelly", "numerics": "numerics"}
+CLAIM_MODELS = {"attitude": "so3", "corridor": "kelly", "numerics": "numerics", "profile": "profile"}
 #: The notebook that judges each claims table.
 CLAIM_NOTEBOOKS = {"kelly": "03", "sphere": "04", "swarm": "01", "fleet": "08", "sphere_fleet": "08",
-                   "attitude": "09", "energy": "09", "corridor": "06", "numerics": "05"}
+                   "attitude": "09", "energy": "09", "corridor": "06", "numerics": "05", "profile": "07"}
 VERDICT_ORDER = ("holds", "fails", "inconclusive", "holds by construction", "fails by construction")
 
 
