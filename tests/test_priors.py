@@ -31,7 +31,8 @@ NOT_DRAWN = {
         "start_y": "as start_x", "omega0": "the robot starts without spin: the text's 'traverses ... directly'",
         "alpha": "the variants' alpha (0.1, 0.5 and Fig 5's at 0.2) is their point",
         "Ca_T": "fig09_swapped's swap is its point", "la_T": "as Ca_T", "psi": "fig02_psi0's psi = 0 is its point",
-        "Cr_O": "fig10_nowall's C_r^O = 0 is its point"},
+        "Cr_O": "fig10_nowall's C_r^O = 0 is its point", "beta": "fig03_beta9's doubled friction is its point",
+        "t_final": "fig03_beta9's 600 s lets the slower robot arrive, as Figs 4 and 8's do"},
     "sphere": {"x0_lat": "every rotation of the sphere is a symmetry: the start is fixed, the target's distance drawn",
                "x0_lon": "as x0_lat", "Ca_O": "0: the obstacles only repel, as the paper's figures show"},
 }
