@@ -3,14 +3,28 @@
 import ast
 
 import nbformat
+import pytest
 
 from varp import results as R
 from varp.paths import ROOT
 from varp.studies import integrators as N
 
 
-def test_the_readmes_results_section_is_what_the_data_says():
-    assert not R.stale(), "README.md's results section is stale: run `.venv/bin/python -m varp.results`"
+@pytest.mark.slow
+def test_the_readmes_results_section_and_the_values_are_what_fresh_runs_say():
+    assert not R.stale(), "stale: run `.venv/bin/python -m varp.results`"
+
+
+def test_the_readmes_results_section_is_what_the_committed_data_says():
+    assert not R.stale(body=R.section()), "README.md's results section is stale: run `.venv/bin/python -m varp.results`"
+
+
+def test_the_recorded_values_are_of_the_recorded_claims_with_their_verdicts():
+    values = R.read_values().set_index(["experiment", "claim"])
+    claims = R.claims_data().set_index(["experiment", "claim"])
+    assert values.index.is_unique and values.index.isin(claims.index).all()
+    assert (values["verdict"] == claims.loc[values.index, "verdict"]).all()
+    assert set(claims[claims["table"].isin(["kelly", "sphere", "numerics", "profile"])].index) == set(values.index)
 
 
 def test_the_section_separates_the_papers_claims_and_can_go_stale(tmp_path):
@@ -23,7 +37,7 @@ def test_the_section_separates_the_papers_claims_and_can_go_stale(tmp_path):
     assert not any(f"{r.experiment}: {r.claim}]" in body for r in claims[claims["source"] != "stated"].itertuples())
     readme = tmp_path / "README.md"
     readme.write_text(f"x\n{R.BEGIN}\nold\n{R.END}\ny\n")
-    assert R.stale(readme, body)
+    assert R.stale(readme, body) == ["README.md"]
     R.write(readme, body)
     assert not R.stale(readme, body) and readme.read_text().startswith(f"x\n{R.BEGIN}\n") and readme.read_text().endswith(f"{R.END}\ny\n")
 

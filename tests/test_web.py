@@ -54,6 +54,24 @@ def test_claims_page_lists_every_claim_with_its_support():
     assert sum(1 for r in records if r["support"]) == len({(r["experiment"], r["claim"]) for r in support})
     assert all(r["support"].startswith("narrow ") and "; broad " in r["support"] for r in records if r["support"])
     assert 'id="claims-filter"' in page and 'class="claims-table sortable"' in page
+    assert '<input id="claims-stated" type="checkbox" checked>' in page
+    assert page.count('data-source="stated"') == sum(r["source"] == "stated" for r in records)
+
+
+def test_the_claims_records_give_each_stated_kelly_claim_its_value_rule_and_finding():
+    records = [r for r in pages.claims_records() if r["table"] in ("kelly", "sphere", "numerics", "profile")]
+    assert records and all(r["value"] != "" and r["rule"] and r["verdict"].split()[0] in r["finding"] for r in records)
+    other = [r for r in pages.claims_records() if r["table"] == "swarm"]
+    assert all(r["value"] == "" and "notebook 01" in r["finding"] for r in other)
+
+
+def test_the_index_opens_with_the_stated_claims_and_those_that_do_not_hold():
+    records = pages.claims_records()
+    index = pages.index_page()
+    stated = [r for r in records if r["source"] == "stated"]
+    assert f"Of its {len(stated)} stated claims" in index
+    failing = [r for r in stated if r["verdict"] in ("fails", "inconclusive")]
+    assert index.count('href="claims.html#claim-') == len(failing)
 
 
 def test_links_between_generated_pages_name_existing_rows(entries):

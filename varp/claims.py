@@ -342,6 +342,8 @@ def report(table: pd.DataFrame) -> str:
     out["verdict"] = [v + (" (by construction)" if c == "construction" else "")
                       for v, c in zip(out["verdict"], out["cls"])]
     out = out.drop(columns=["expected", "expected_agreement", "cls", "metric"]).rename(columns={"flips_at": "flips at"})
+    # the verdict next to the experiment, so a narrow page (the web edition's notebooks) shows it unscrolled
+    out = out[["experiment", "verdict", *(c for c in out.columns if c not in ("experiment", "verdict"))]]
     with pd.option_context("display.max_colwidth", 80, "display.width", 400):
         return out.to_string(index=False)
 
@@ -365,6 +367,17 @@ def counts_by_source(table: pd.DataFrame) -> pd.DataFrame:
         row["robust to reading"] = int((t["agreement"] == "robust").sum())
         rows.append(row)
     return pd.DataFrame(rows).set_index("source")
+
+
+def outward(low: float, high: float, digits: int = 2) -> str:
+    """An interval rounded outward to `digits` decimals (the lower bound down, the upper up), so that
+    the printed interval always holds the computed one.
+
+    >>> outward(0.137, 0.245), outward(0.0, 1.0)
+    ('[0.13, 0.25]', '[0.00, 1.00]')
+    """
+    f = 10 ** digits
+    return f"[{math.floor(low * f + 1e-9) / f:.{digits}f}, {math.ceil(high * f - 1e-9) / f:.{digits}f}]"
 
 
 def wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float]:

@@ -9,7 +9,8 @@ driver, and the verdicts our geometry gets by luck. `tests/test_results.py` fail
 section is not what this module writes from the committed data.
 
     claims_data()        every claim of every data/*_claims.csv, with its support and driver
-    evaluated()          the Kelly, S^2 and numerics claims judged on fresh runs (values, readings)
+    evaluated()          the Kelly, S^2, numerics and profile claims judged on fresh runs
+                         (values, readings), written to data/claim_values.csv
     section(...)         the section's Markdown
     write(readme) / stale(readme)
 
@@ -32,8 +33,13 @@ from .kelly.report import KellyReport
 from .mvarp.report import SphereReport
 from .paths import DATA, ROOT
 from .studies import integrators as N
+from .studies import profiles
 
 README = ROOT / "README.md"
+#: The measured value, rule and readings of every Kelly, S^2, numerics and profile claim at our geometry
+#: (what notebooks 03, 04, 05 and 07 print), for the README and the web edition: written by `write`.
+VALUES = DATA / "claim_values.csv"
+VALUE_COLUMNS = ["experiment", "claim", "metric", "value", "rule", "flips_at", "verdict", "readings", "agreement"]
 BEGIN, END = "<!-- results -->", "<!-- /results -->"
 #: Each claims table and the model whose kinds it reads (as notebook 07 lists them).
 TABLES = {"kelly": "kelly", "sphere": "sphere", "swarm": "swarm", "numerics": "numerics", "profile": "profile",
@@ -43,16 +49,6 @@ TABLES = {"kelly": "kelly", "sphere": "sphere", "swarm": "swarm", "numerics": "n
 NOTEBOOK = {"kelly": "03_kelly_experiments", "sphere": "04_sphere_mvarp", "swarm": "01_levine_swarm",
             "numerics": "05_numerical_study", "profile": "07_unstated_parameters", "fleet": "08_cooperative_varp", "sphere_fleet": "08_cooperative_varp",
             "attitude": "09_lie_groups_and_energy", "energy": "09_lie_groups_and_energy", "corridor": "06_maps"}
-
-
-def outward(low: float, high: float, digits: int = 2) -> str:
-    """An interval rounded outward to `digits` decimals.
-
-    >>> outward(0.137, 0.245), outward(0.0, 1.0)
-    ('[0.13, 0.25]', '[0.00, 1.00]')
-    """
-    f = 10 ** digits
-    return f"[{math.floor(low * f + 1e-9) / f:.{digits}f}, {math.ceil(high * f - 1e-9) / f:.{digits}f}]"
 
 
 def claims_data(data=DATA) -> pd.DataFrame:
@@ -71,7 +67,7 @@ def claims_data(data=DATA) -> pd.DataFrame:
     for prior in ("narrow", "broad"):
         s = support[support["prior"] == prior].set_index(["experiment", "claim"])
         joined = out.join(s[["holds_fraction", "ci_low", "ci_high", "typical"]], on=["experiment", "claim"])
-        out[prior] = [f"{f:.2f} {outward(lo, hi)}" if pd.notna(f) else "–"
+        out[prior] = [f"{f:.2f} {C.outward(lo, hi)}" if pd.notna(f) else "–"
                       for f, lo, hi in zip(joined["holds_fraction"], joined["ci_low"], joined["ci_high"])]
         out[f"typical_{prior}"] = joined["typical"].fillna("")
     drivers = pd.read_csv(data / "claim_drivers.csv")
@@ -83,15 +79,25 @@ def claims_data(data=DATA) -> pd.DataFrame:
 
 
 def evaluated() -> pd.DataFrame:
-    """The Kelly, S^2 and numerics claims judged on fresh runs at our geometry (the tables notebooks 03,
-    04 and 05 print): value, rule and readings for each, keyed by experiment and claim."""
+    """The Kelly, S^2, numerics and profile claims judged on fresh runs at our geometry (the tables
+    notebooks 03, 04, 05 and 07 print): value, rule and readings for each (`VALUE_COLUMNS`)."""
     tables = []
     for report_class in (KellyReport, SphereReport):
         report = report_class(experiment="all", figures_dir=None)
         tables += [report.claims_table(e) for e in report.selected if C.claims_for(report.claims, e)]
     tables.append(C.evaluate(C.read_claims(N.NUMERICS_CLAIMS, "numerics"), N.numerics_metrics(
         N.numerics_convergence(), floor=N.NUMERICS_GRIDS["error_floor"])))
-    return pd.concat(tables, ignore_index=True)
+    tables.append(profiles.profile_table()[0])
+    return pd.concat(tables, ignore_index=True)[VALUE_COLUMNS].astype({"value": float})
+
+
+def read_values(path=VALUES) -> pd.DataFrame:
+    """The committed `data/claim_values.csv`."""
+    return pd.read_csv(path, keep_default_na=False, na_values=[""], dtype={"flips_at": str})
+
+
+def _values_text(values: pd.DataFrame) -> str:
+    return values.to_csv(index=False, lineterminator="\n", float_format="%.6g")
 
 
 def _count_line(t: pd.DataFrame) -> str:
@@ -103,10 +109,10 @@ def _count_line(t: pd.DataFrame) -> str:
 
 
 def section(data=DATA, values: pd.DataFrame | None = None) -> str:
-    """The README's results section, in Markdown, from the committed data (and `values`, the claims
-    judged on fresh runs: `evaluated()`, computed when not given)."""
+    """The README's results section, in Markdown, from the committed data (`values`: the claims' measured
+    values, by default `data/claim_values.csv`)."""
     claims = claims_data(data)
-    values = evaluated() if values is None else values
+    values = read_values(Path(data) / VALUES.name) if values is None else values
     v = values.set_index(["experiment", "claim"])
     stated = claims[claims["source"] == "stated"]
     sim = stated[stated["cls"] != "construction"]
@@ -150,11 +156,12 @@ def section(data=DATA, values: pd.DataFrame | None = None) -> str:
             value, readings = "–", "–"
         link = f"[{r.experiment}: {r.claim}](notebooks/{NOTEBOOK[r.table]}.ipynb)"
         lines.append(f"| {link} | {r.verdict} | {value} | {readings} | {r.narrow} | {r.broad} | {r.driver} |")
+    lucky = []
     for prior in ("narrow", "broad"):
-        lucky = sim[sim[f"typical_{prior}"] == "lucky"]
-        names = "; ".join(f"{r.experiment} {r.claim} ({r.verdict})" for r in lucky.itertuples()) or "none"
-        lines += ["", f"Lucky under the {prior} prior ({len(lucky)}: the verdict at our geometry is not the one "
-                      f"most draws give): {names}."]
+        found = sim[sim[f"typical_{prior}"] == "lucky"]
+        names = "; ".join(f"{r.experiment} {r.claim} ({r.verdict})" for r in found.itertuples()) or "none"
+        lucky.append(f"under the {prior} prior {len(found)}: {names}")
+    lines += ["", "Lucky (the verdict at our geometry is not the one most draws give), " + "; and ".join(lucky) + "."]
     dependent = recorded[recorded["agreement"] != "robust"]
     lines += ["", f"Reading-dependent ({len(dependent)}): "
               + "; ".join(f"{r.experiment} {r.claim} ({r.verdict}; {r.agreement.removeprefix('reading-dependent: ')})"
@@ -170,26 +177,40 @@ def replaced(text: str, body: str) -> str:
     return pattern.sub(lambda _: f"{BEGIN}\n{body}{END}", text)
 
 
-def write(readme=README, body: str | None = None) -> Path:
-    """Rewrite the README's results section from `data/`, atomically."""
+def write(readme=README, body: str | None = None, values=VALUES) -> Path:
+    """Judge the claims on fresh runs into `data/claim_values.csv`, then rewrite the README's results
+    section from `data/`, both atomically (with `body`, only the README, with that section)."""
     readme = Path(readme)
-    text = replaced(readme.read_text(), section() if body is None else body)
+    if body is None:
+        with atomic_path(values, ".csv") as tmp:
+            Path(tmp).write_text(_values_text(evaluated()))
+        body = section()
+    text = replaced(readme.read_text(), body)
     with atomic_path(readme, ".md") as tmp:
         Path(tmp).write_text(text)
     return readme
 
 
-def stale(readme=README, body: str | None = None) -> bool:
-    """Whether the README's results section differs from what `write` would put there."""
+def stale(readme=README, body: str | None = None, values=VALUES) -> list[str]:
+    """What `write` would change: "README.md" when its results section is not what the data says,
+    "claim_values.csv" when fresh runs give other values (with `body`, only the README is compared)."""
+    out = []
+    if body is None:
+        if _values_text(evaluated()) != Path(values).read_text():
+            out.append(Path(values).name)
+        body = section()
     text = Path(readme).read_text()
-    return replaced(text, section() if body is None else body) != text
+    if replaced(text, body) != text:
+        out.append(Path(readme).name)
+    return out
 
 
 def main(argv) -> None:
     if argv == ["--check"]:
-        if stale():
-            raise SystemExit("README.md: its results section is stale; run `.venv/bin/python -m varp.results`")
-        print("README.md: the results section is what data/ says")
+        old = stale()
+        if old:
+            raise SystemExit(f"stale: {', '.join(old)}; run `.venv/bin/python -m varp.results`")
+        print("README.md and data/claim_values.csv are what the data and fresh runs say")
     elif not argv:
         print(f"wrote {write()}")
     else:

@@ -98,6 +98,7 @@ def test_claims_filter_keeps_matching_rows_and_headers_sort(site):
     context, base = site
     with open_page(context, urljoin(base, "claims.html"), base) as (page, problems):
         total = page.locator("#claims tbody tr").count()
+        page.uncheck("#claims-stated")   # all the claims, ours too
         assert total > 100 and len(page.evaluate(VISIBLE_ROWS)) == total
         page.fill("#claims-filter", "fails")
         shown = page.evaluate(VISIBLE_ROWS)
@@ -114,4 +115,96 @@ def test_claims_filter_keeps_matching_rows_and_headers_sort(site):
         assert after != before and after == sorted(before, key=str.lower)
         page.click("#claims thead th:nth-child(3)")
         assert page.evaluate(FIRST_CELLS, 2) == after[::-1] or page.evaluate(FIRST_CELLS, 2) != after
+        assert not problems
+
+
+STATED_ROWS = """() => Array.from(document.querySelectorAll("#claims tbody tr"))
+  .filter(row => !row.hidden && row.offsetParent !== null).map(row => row.dataset.source)"""
+
+
+def test_the_claims_page_opens_on_the_papers_stated_claims(site):
+    context, base = site
+    with open_page(context, urljoin(base, "claims.html"), base) as (page, problems):
+        assert page.is_checked("#claims-stated")
+        shown = page.evaluate(STATED_ROWS)
+        total = page.locator("#claims tbody tr").count()
+        stated = page.locator('#claims tbody tr[data-source="stated"]').count()
+        assert shown == ["stated"] * stated and 0 < stated < total
+        assert page.locator("#claims-count").inner_text() == f"{stated} of {total} claims (the paper's stated claims)"
+        # every row gives its measured value, rule and finding; a stated Kelly claim has its value
+        header = page.locator("#claims thead th").all_inner_texts()
+        assert header[3:8] == ["source", "kind", "value", "rule", "verdict"] and header[-1] == "finding"
+        row = page.locator('#claims tbody tr[data-source="stated"]:has-text("fig03")').first
+        assert row.locator("td").nth(5).inner_text() != "–"
+        page.uncheck("#claims-stated")
+        assert len(page.evaluate(STATED_ROWS)) == total
+        assert not problems
+
+
+def test_the_index_opens_with_the_verdict_on_the_paper(site):
+    context, base = site
+    with open_page(context, urljoin(base, "index.html"), base) as (page, problems):
+        text = page.locator("article").inner_text()
+        assert "The verdict on the paper." in text and "stated claims" in text
+        rows = page.locator("table.headline tbody tr")
+        assert rows.count() > 5
+        hrefs = [rows.nth(i).locator("td a").first.get_attribute("href") for i in range(rows.count())]
+        assert all(re.fullmatch(r"gallery\.html#fig\d\d|claims\.html", h) for h in hrefs), hrefs
+        assert not problems
+
+
+WIDTHS = """() => ({page: document.documentElement.scrollWidth, window: window.innerWidth,
+  boxes: Array.from(document.querySelectorAll(".table-scroll"), b => b.getBoundingClientRect().right)})"""
+
+
+@pytest.mark.parametrize("width", [1400, 900])
+@pytest.mark.parametrize("name", ["index.html", "claims.html", "gallery.html", "tables/kelly_claims.html",
+                                  "tables/unstated_priors.html"])
+def test_no_page_is_wider_than_the_window(site, name, width):
+    """Wide tables scroll inside their own box; the page itself never scrolls sideways."""
+    context, base = site
+    with open_page(context, urljoin(base, name), base) as (page, problems):
+        page.set_viewport_size({"width": width, "height": 900})
+        page.wait_for_timeout(200)
+        w = page.evaluate(WIDTHS)
+        assert w["page"] <= w["window"] + 1, f"{name} at {width} px: the page is {w['page']} px wide"
+        assert all(right <= w["window"] + 1 for right in w["boxes"]), w
+        assert not problems
+
+
+def test_gallery_figures_are_full_width_with_a_jump_list_and_downloads(site):
+    context, base = site
+    with open_page(context, urljoin(base, "gallery.html"), base) as (page, problems):
+        jumps = page.locator(".gallery-jump a")
+        assert jumps.count() == 19 and page.locator(".gallery-jump .badge").count() == 19
+        article = page.locator("article").bounding_box()["width"]
+        widths = [page.locator(".gallery-figure img").nth(i).bounding_box()["width"] for i in range(19)]
+        assert min(widths) >= 0.9 * article, (min(widths), article)
+        hrefs = page.eval_on_selector_all(".gallery-figure a", "els => els.map(a => a.getAttribute('href'))")
+        assert len([h for h in hrefs if h.endswith(".png")]) == 19 and len([h for h in hrefs if h.endswith(".pdf")]) == 19
+        assert not problems
+
+
+VERDICT_IN_VIEW = """() => {
+  const pre = Array.from(document.querySelectorAll("pre")).find(p => /^\\s*experiment\\s+verdict/.test(p.textContent));
+  if (!pre) { return null; }
+  const node = pre.firstChild && pre.firstChild.nodeType === 3 ? pre.firstChild : pre.querySelector("span") || pre;
+  const text = pre.textContent, at = text.indexOf("verdict");
+  const range = document.createRange();
+  const walker = document.createTreeWalker(pre, NodeFilter.SHOW_TEXT);
+  let seen = 0, n;
+  while ((n = walker.nextNode())) {
+    if (seen + n.length > at) { range.setStart(n, at - seen); range.setEnd(n, at - seen + 7); break; }
+    seen += n.length;
+  }
+  const box = pre.getBoundingClientRect(), word = range.getBoundingClientRect();
+  return {word: word.right, box: box.right};
+}"""
+
+
+def test_a_notebook_page_shows_the_claims_verdict_without_scrolling(site):
+    context, base = site
+    with open_page(context, urljoin(base, "notebooks/03_kelly_experiments.html"), base) as (page, problems):
+        seen = page.evaluate(VERDICT_IN_VIEW)
+        assert seen is not None and seen["word"] <= seen["box"], seen
         assert not problems

@@ -5,7 +5,8 @@ pages can be checked without a build (tests/test_web.py). `varp.web.site` writes
 
     gallery_entries()   Figures 2-20: our PNG, the paper's caption, our verdicts and their support,
                         the notebook section and the data rows behind each
-    claims_records()    every claim of every data/*_claims.csv, with its verdict and support
+    claims_records()    every claim of every data/*_claims.csv, with its source, measured value, rule,
+                        verdict, support and finding
     index_page(), gallery_page(), claims_page(), table_page(), tables_index_page()
 
 Links between generated pages are plain relative HTML links (``tables/kelly_experiments.html#row-fig02``),
@@ -22,7 +23,7 @@ from pathlib import Path
 
 from docutils.nodes import make_id
 
-from ..claims import read_claims, read_kinds
+from ..claims import outward, read_claims, read_kinds
 from ..paths import DATA, FIGURES, ROOT
 from ..tables import read_rows
 
@@ -66,8 +67,8 @@ def support_of(data=DATA) -> dict:
     data/claim_support.csv (one row per claim and prior)."""
     out = {}
     for r in read_rows(Path(data) / "claim_support.csv"):
-        text = (f"{r['prior']} {float(r['holds_fraction']):.2f} [{float(r['ci_low']):.2f}, "
-                f"{float(r['ci_high']):.2f}]" + (f", {r['typical']}" if r["typical"] not in ("", "-") else ""))
+        text = (f"{r['prior']} {float(r['holds_fraction']):.2f} {outward(float(r['ci_low']), float(r['ci_high']))}"
+                + (f", {r['typical']}" if r["typical"] not in ("", "-") else ""))
         key = (r["experiment"], r["claim"])
         out[key] = f"{out[key]}; {text}" if key in out else text
     return out
@@ -83,6 +84,7 @@ def claims_records(data=DATA) -> list[dict]:
     """
     data = Path(data)
     kinds, support, out = read_kinds(data / "claim_kinds.csv"), support_of(data), []
+    values = {(r["experiment"], r["claim"]): r for r in read_rows(data / "claim_values.csv")}
     tables = sorted(data.glob("*_claims.csv"))
     if not tables:
         raise ValueError(f"{data}: no *_claims.csv tables")
@@ -92,11 +94,32 @@ def claims_records(data=DATA) -> list[dict]:
             raise ValueError(f"{path}: no notebook is known for this claims table (add it to CLAIM_NOTEBOOKS)")
         for n, c in enumerate(read_claims(path, CLAIM_MODELS.get(table, table), kinds), start=1):
             verdict = c["expected"] + (" by construction" if c["cls"] == "construction" else "")
+            v = values.get((c["experiment"], c["claim"]))
             out.append(dict(table=table, row=n, id=f"claim-{table}-{n}", experiment=c["experiment"],
-                            claim=c["claim"], kind=c["kind"], verdict=verdict,
+                            claim=c["claim"], kind=c["kind"], source=c["source"], verdict=verdict,
+                            value=v["value"] if v else "", rule=v["rule"] if v else "",
                             support=support.get((c["experiment"], c["claim"]), ""), why=c["why"],
+                            finding=finding(c, verdict, v, CLAIM_NOTEBOOKS[table]),
                             notebook=CLAIM_NOTEBOOKS[table]))
     return out
+
+
+def finding(claim: dict, verdict: str, value: dict | None, notebook: str) -> str:
+    """A claim's finding in one sentence: what was measured against what, the verdict, and whether the
+    kind's other readings agree (from data/claim_values.csv; the notebook that judges it otherwise).
+
+    >>> finding(dict(metric="arrival_time"), "holds", dict(value="433", rule="not ratio to fig03 (220.0) < 1.0",
+    ...         metric="arrival_time", agreement="robust", readings="clearly: holds (1.97)"), "03")
+    'arrival_time = 433, read as not ratio to fig03 (220.0) < 1.0: holds; its other readings agree (clearly: holds (1.97)).'
+    """
+    if not value:
+        return f"{verdict}, as notebook {notebook} measures it (its printed claims table gives the value)."
+    text = f"{value['metric']} = {value['value']}, read as {value['rule']}: {verdict}"
+    if value["readings"] in ("", "-"):
+        return text + "; the kind has no other reading."
+    if value["agreement"] == "robust":
+        return text + f"; its other readings agree ({value['readings']})."
+    return text + f"; under other readings it differs ({value['readings']})."
 
 
 def verdict_summary(records: list[dict]) -> str:
@@ -171,7 +194,9 @@ def gallery_entries(data=DATA, figures=FIGURES, notebooks=NOTEBOOKS) -> list[dic
         claims = [r for r in records if r["table"] == table.removesuffix("_experiments")]
         own = [r for r in claims if own_experiment(fig, r["experiment"])]
         variants = [r for r in claims if r["experiment"].startswith(fig + "_")]
-        out.append(dict(id=fig, number=int(fig[3:]), png=png, caption=caption[fig], table=table,
+        pdf = png.with_suffix(".pdf")
+        out.append(dict(id=fig, number=int(fig[3:]), png=png, pdf=pdf if pdf.is_file() else None,
+                        caption=caption[fig], table=table,
                         rows=rows, notebook=notebook, section=section, anchor=anchor, claims=own,
                         variants=variants, summary=verdict_summary(own) or "no claims"))
     return out
@@ -237,8 +262,33 @@ def html_table(columns: list, rows: list[list], row_ids: list | None = None, tab
 
 # ---------------------------------------------------------------- pages
 
-def index_page(notebooks=NOTEBOOKS) -> str:
-    """The index: the paper's reference, what the site holds, and the chapters (the notebooks)."""
+def figure_link(experiment: str) -> str:
+    """The gallery anchor of the paper's figure an experiment belongs to ('fig03_alpha01' -> 'gallery.html#fig03'),
+    or the claims page for one that belongs to none.
+
+    >>> figure_link("fig03_alpha01"), figure_link("swarm_regimes")
+    ('gallery.html#fig03', 'claims.html')
+    """
+    m = re.match(r"fig(\d\d)", experiment)
+    return f"gallery.html#fig{m.group(1)}" if m and f"fig{m.group(1)}" in PAPER_FIGURES else "claims.html"
+
+
+def headline(records: list[dict]) -> list[str]:
+    """The index's headline: the paper's stated claims counted, and the table of those that do not hold."""
+    stated = [r for r in records if r["source"] == "stated"]
+    failing = [r for r in stated if r["verdict"] in ("fails", "inconclusive")]
+    rows = [[("html", link(figure_link(r["experiment"]), r["experiment"])),
+             ("html", link(f"claims.html#{r['id']}", r["claim"])), ("html", verdict_badge(r["verdict"])),
+             r["value"] or "–", r["rule"] or "–", r["support"] or "–"] for r in failing]
+    return [f"**The verdict on the paper.** Of its {len(stated)} stated claims, {verdict_summary(stated)} "
+            f"(the {len(records) - len(stated)} others are implied by a figure or ours: "
+            f"{link('claims.html', 'the claims page')} has them all). The stated claims that do not hold:", "",
+            raw_html(f'<div class="table-scroll">{html_table(["figure", "claim", "verdict", "value", "rule", "support [95 % CI]"], rows, css="claims-table headline")}</div>'),
+            ""]
+
+
+def index_page(notebooks=NOTEBOOKS, data=DATA) -> str:
+    """The index: the paper's reference, the headline verdict, what the site holds, and the chapters."""
     chapters = sorted(Path(notebooks).glob("*.ipynb"))
     if not chapters:
         raise ValueError(f"{notebooks}: no notebooks")
@@ -248,6 +298,7 @@ def index_page(notebooks=NOTEBOOKS) -> str:
              "Every figure of the paper is re-made from the caption's parameters, and every claim the paper makes "
              "about a figure is checked. The chapters below are the project's notebooks, shown as committed "
              "(with the outputs the tests check; nothing is re-run to build this site).", "",
+             *headline(claims_records(data)),
              f"- {link('gallery.html', 'The gallery')}: Figures 2–20 beside the paper's captions and our verdicts",
              f"- {link('claims.html', 'The claims')}: every claim with its verdict and support, to filter and sort",
              f"- {link('tables/index.html', 'The data tables')}: every table of `data/`, each row with an anchor",
@@ -276,13 +327,19 @@ def gallery_page(entries: list[dict]) -> str:
              "`data/captions.csv`), our verdicts on the paper's claims about it, each with its support: the share of "
              "200 draws of the values the paper leaves unstated in which the claim holds, with a 95 % interval "
              f"({link('tables/claim_support.html', 'claim_support.csv')}). "
-             f"Every claim, with the reason for its reading, is on {link('claims.html', 'the claims page')}.", ""]
+             f"Every claim, with the reason for its reading, is on {link('claims.html', 'the claims page')}.", "",
+             raw_html('<nav class="gallery-jump">' + " ".join(
+                 f'<a href="#{e["id"]}">Figure {e["number"]} '
+                 f'<span class="badge badge-{"fails" if any(c["verdict"] in ("fails", "inconclusive") for c in e["claims"]) else "holds"}">'
+                 f'{html.escape(e["summary"])}</span></a>' for e in entries) + "</nav>"), ""]
     for e in entries:
         rows = ", ".join(link(f"tables/{e['table']}.html#row-{html_id(r)}", r) for r in e["rows"])
         lines += [f"({e['id']})=", f"## Figure {e['number']}", "", "::::{container} gallery-item", "",
                   ":::{container} gallery-figure",
                   f"```{{image}} figures/{e['png'].name}", f":alt: Figure {e['number']}, as we re-make it",
-                  "```", ":::", "", ":::{container} gallery-text",
+                  "```", "", f"Full size: {{download}}`PNG <figures/{e['png'].name}>`"
+                  + (f", {{download}}`PDF <figures/{e['png'].stem}.pdf>`" if e["pdf"] else "") + ".",
+                  ":::", "", ":::{container} gallery-text",
                   f"**The paper's caption.** {e['caption']}", "",
                   f"**Our verdicts:** <span class=\"verdict-summary\">{html.escape(e['summary'])}</span>", ""]
         if e["claims"]:
@@ -307,29 +364,60 @@ def claims_mini_table(claims: list[dict]) -> str:
     return html_table(["claim", "verdict", "support [95 % CI]"], rows, css="gallery-claims")
 
 
-CLAIM_COLUMNS = ("table", "experiment", "claim", "kind", "verdict", "support [95 % CI]", "why")
+CLAIM_COLUMNS = ("table", "experiment", "claim", "source", "kind", "value", "rule", "verdict",
+                 "support [95 % CI]", "finding")
+#: The sources of a claim, as the claims page's filter names them.
+SOURCE_WORDS = {"stated": "a sentence of the paper", "implied": "a figure shows it, the text does not say it",
+                "ours": "a variant, a control, a study beyond the paper"}
+
+
+def verdict_badge(verdict: str) -> str:
+    return f'<span class="verdict verdict-{html_id(verdict)}">{html.escape(verdict)}</span>'
+
+
+def folded(text: str, width: int = 90) -> tuple:
+    """Long text folded into a <details> whose summary is its first words (short text as it is)."""
+    if len(text) <= width:
+        return ("html", html.escape(text))
+    cut = text.rfind(" ", 0, width)
+    head = text[:cut if cut > 0 else width]
+    return ("html", f"<details><summary>{html.escape(head)} …</summary>{html.escape(text)}</details>")
+
+
+def source_counts(records: list[dict]) -> str:
+    """'stated: 66 hold, 15 fail ...; implied: ...; ours: ...' of a list of claims."""
+    return "; ".join(f"{s}: {verdict_summary([r for r in records if r['source'] == s]) or 'none'}"
+                     for s in SOURCE_WORDS)
 
 
 def claims_page(records: list[dict]) -> str:
-    """The claims page: one table of every claim, with a filter box and sortable columns (static/claims.js)."""
-    counts = verdict_summary(records)
+    """The claims page: one table of every claim (its source, kind, measured value, rule, verdict,
+    support and finding), a "stated claims only" filter on by default, a text filter and sortable
+    columns (static/claims.js)."""
     rows = [[("html", link(f"notebooks/{notebook_file(r['notebook'])}.html", r["table"])),
              ("html", link(f"tables/{r['table']}_claims.html#row-{r['row']}", r["experiment"])),
-             r["claim"], r["kind"],
-             ("html", f'<span class="verdict verdict-{html_id(r["verdict"])}">{html.escape(r["verdict"])}</span>'),
-             r["support"] or "–", r["why"]] for r in records]
-    controls = ('<p class="claims-controls"><label for="claims-filter">Filter: </label>'
+             ("html", f"<details><summary>{html.escape(r['claim'])}</summary>{html.escape(r['why'])}</details>"),
+             r["source"], r["kind"], r["value"] or "–", r["rule"] or "–", ("html", verdict_badge(r["verdict"])),
+             r["support"] or "–", folded(r["finding"])] for r in records]
+    controls = ('<p class="claims-controls"><label><input id="claims-stated" type="checkbox" checked> '
+                'stated claims only</label> <label for="claims-filter">Filter: </label>'
                 '<input id="claims-filter" type="search" placeholder="a word: fails, fig08, reaches ..." '
                 'autocomplete="off"> <span id="claims-count"></span></p>')
+    ids = [r["id"] for r in records]
+    table = html_table(list(CLAIM_COLUMNS), rows, ids, table_id="claims", css="claims-table sortable")
+    # each row says its source, for the "stated claims only" box
+    for r in records:
+        table = table.replace(f'<tr id="{r["id"]}">', f'<tr id="{r["id"]}" data-source="{r["source"]}">', 1)
     return "\n".join([
         "---", "hide-toc: true", "---", "", "# The claims", "",
-        f"All {len(records)} claims of the report ({counts}): the paper's claims about its figures and models, "
-        "and ours beyond the paper (fleets, SO(3), energy, the corridor), one row per row of a "
-        "`data/*_claims.csv` table. A verdict is our run's; the support, where the study of notebook 07 "
-        "measured it, is the share of draws of the unstated values in which the claim holds. "
+        f"Every claim of the report, by source: {source_counts(records)}. *Stated*: "
+        f"{SOURCE_WORDS['stated']} (quoted when you open the claim); *implied*: {SOURCE_WORDS['implied']}; "
+        f"*ours*: {SOURCE_WORDS['ours']}. Only the stated ones are verdicts on the paper, so the table opens "
+        "on them; untick the box for all. A verdict is our run's; `value` and `rule` are what was measured "
+        "and what the claim's kind asks of it; the support, where notebook 07 measured it, is the share of "
+        "draws of the unstated values in which the claim holds, under the narrow and the broad prior. "
         "Type into the box to keep the rows that contain the text; click a column's header to sort by it.", "",
-        raw_html(controls + "\n" + html_table(list(CLAIM_COLUMNS), rows, [r["id"] for r in records],
-                                              table_id="claims", css="claims-table sortable")), ""])
+        raw_html(controls + "\n" + f'<div class="table-scroll">{table}</div>'), ""])
 
 
 def notebook_file(number: str, notebooks=NOTEBOOKS) -> str:
@@ -342,20 +430,21 @@ def notebook_file(number: str, notebooks=NOTEBOOKS) -> str:
 
 def table_page(path) -> str:
     """One data table as a page: its description (its '#' lines) and its rows, each with an anchor:
-    ``row-<id>`` when the first column's values are distinct, else ``row-<n>`` (n counts from 1)."""
+    ``row-<id>`` when the first column's values are distinct, else (and always for a claims table, which
+    the claims page links to by row) ``row-<n>`` (n counts from 1)."""
     path = Path(path)
     rows = read_rows(path)
     if not rows:
         raise ValueError(f"{path}: the table has no rows")
     columns = list(rows[0])
     firsts = [r[columns[0]] for r in rows]
-    ids = ([f"row-{html_id(v)}" for v in firsts] if len(set(firsts)) == len(firsts) and all(firsts)
-           else [f"row-{n}" for n in range(1, len(rows) + 1)])
+    keyed = len(set(firsts)) == len(firsts) and all(firsts) and not path.name.endswith("_claims.csv")
+    ids = [f"row-{html_id(v)}" for v in firsts] if keyed else [f"row-{n}" for n in range(1, len(rows) + 1)]
     about = comments(path)
+    table = html_table(columns, [[folded(r[c]) for c in columns] for r in rows], ids, css="data-table")
     return "\n".join([f"# {path.name}", "", md_escape(about) if about else f"The table `data/{path.name}`.", "",
-                      f"{len(rows)} rows; each row has an anchor (`#{ids[0]}`, ...).", "",
-                      raw_html(html_table(columns, [[r[c] for c in columns] for r in rows], ids,
-                                          css="data-table")), ""])
+                      f"{len(rows)} rows; each row has an anchor (`#{ids[0]}`, ...); long text folds (click it).", "",
+                      raw_html(f'<div class="table-scroll">{table}</div>'), ""])
 
 
 def tables_index_page(paths: list) -> str:

@@ -70,7 +70,7 @@ def layout(src=SRC, data=DATA, figures=FIGURES, notebooks=pages.NOTEBOOKS) -> li
     written: set = set()
     entries = pages.gallery_entries(data, figures, notebooks)
     tables = sorted(data.glob("*.csv"))
-    text = {"index.md": pages.index_page(notebooks), "gallery.md": pages.gallery_page(entries),
+    text = {"index.md": pages.index_page(notebooks, data), "gallery.md": pages.gallery_page(entries),
             "claims.md": pages.claims_page(pages.claims_records(data)),
             "tables/index.md": pages.tables_index_page(tables), "conf.py": CONF}
     text.update({f"tables/{t.stem}.md": pages.table_page(t) for t in tables})
@@ -82,6 +82,8 @@ def layout(src=SRC, data=DATA, figures=FIGURES, notebooks=pages.NOTEBOOKS) -> li
         _put_bytes(src / "notebooks" / nb.name, nb.read_bytes(), written)
     for e in entries:
         _put_bytes(src / "figures" / e["png"].name, e["png"].read_bytes(), written)
+        if e["pdf"]:
+            _put_bytes(src / "figures" / e["pdf"].name, e["pdf"].read_bytes(), written)
     _put_tree(STATIC, src / "_static", written)
     for part in MATHJAX_PARTS:
         _put_tree(MATHJAX / part, src / "_static" / "mathjax" / part, written)

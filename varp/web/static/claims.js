@@ -1,6 +1,7 @@
 /* The claims page's filter box and column sort (varp.web; no library, nothing fetched).
  * Any table with class "sortable" sorts by a column when its header is clicked (again: reversed);
- * the box #claims-filter keeps the rows of #claims whose text contains what is typed (any case). */
+ * the box #claims-filter keeps the rows of #claims whose text contains what is typed (any case), and
+ * the checkbox #claims-stated (ticked when the page opens) only the rows whose data-source is "stated". */
 (function () {
   "use strict";
 
@@ -43,19 +44,24 @@
     });
   }
 
-  function makeFilter(box, table, counter) {
+  function makeFilter(box, table, counter, stated) {
     var rows = table.tBodies[0].rows;
     function apply() {
       var words = box.value.toLowerCase().trim();
       var shown = 0;
       Array.prototype.forEach.call(rows, function (row) {
-        var keep = !words || row.textContent.toLowerCase().indexOf(words) !== -1;
+        var keep = (!words || row.textContent.toLowerCase().indexOf(words) !== -1) &&
+          (!stated || !stated.checked || row.dataset.source === "stated");
         row.hidden = !keep;
         if (keep) { shown += 1; }
       });
-      if (counter) { counter.textContent = shown + " of " + rows.length + " claims"; }
+      if (counter) {
+        counter.textContent = shown + " of " + rows.length + " claims" +
+          (stated && stated.checked ? " (the paper's stated claims)" : "");
+      }
     }
     box.addEventListener("input", apply);
+    if (stated) { stated.addEventListener("change", apply); }
     apply();
   }
 
@@ -63,6 +69,8 @@
     Array.prototype.forEach.call(document.querySelectorAll("table.sortable"), makeSortable);
     var box = document.getElementById("claims-filter");
     var table = document.getElementById("claims");
-    if (box && table) { makeFilter(box, table, document.getElementById("claims-count")); }
+    if (box && table) {
+      makeFilter(box, table, document.getElementById("claims-count"), document.getElementById("claims-stated"));
+    }
   });
 }());
