@@ -115,7 +115,7 @@ SUPPORT_SRC := $(NUMERICS_SRC) data/unstated_priors.csv $(wildcard varp/fleets/*
 SUPPORT_NB := notebooks/07_unstated_parameters.ipynb
 SUPPORT_FIGS := figures/support_unstated.png figures/support_drivers.png figures/support_perturbed.png
 SUPPORT_DATA := data/claim_support.csv data/claim_drivers.csv data/claim_robustness.csv
-SUPPORT_PARAMS := -p draws 200 -p robustness_draws 50 -p write_dir ../build/staging/support
+SUPPORT_PARAMS := -p draws 200 -p robustness_draws 50 -p profile_study False -p write_dir ../build/staging/support
 
 # Notebook 08 (fleets) makes its figures in one run; `make figures` re-judges 30 formations per fleet.
 FLEET_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp/*.py varp/fleets/*.py) \

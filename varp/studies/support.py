@@ -34,7 +34,7 @@ import numpy as np
 import pandas as pd
 
 from .. import claims as C
-from .._checks import choice, folder, positive_int, whole_number
+from .._checks import choice, flag, folder, positive_int, whole_number
 from ..batch import check_scheduler, map_tasks
 from ..fleets import metrics as fleet_metrics
 from ..fleets import setups as fleet_setups
@@ -393,14 +393,14 @@ def read_support(path=SUPPORT) -> pd.DataFrame:
     return pd.read_csv(path)
 
 
-def check_parameters(draws, robustness_draws, seed, workers, write_dir, scheduler=None) -> tuple:
+def check_parameters(draws, robustness_draws, seed, workers, write_dir, scheduler=None, profile_study=True) -> tuple:
     """Notebook 07's parameters, checked before anything runs: numbers of draws >= 0 (0: read the
-    committed tables), a seed >= 0, workers >= 1, write_dir None or a folder name, and scheduler None
-    or a Dask scheduler's address ("tcp://host:8786")."""
+    committed tables), a seed >= 0, workers >= 1, write_dir None or a folder name, scheduler None
+    or a Dask scheduler's address ("tcp://host:8786"), and profile_study True or False."""
     check_scheduler(scheduler)
     return (whole_number("draws", draws, 0), whole_number("robustness_draws", robustness_draws, 0),
             whole_number("seed", seed, 0), positive_int("workers", workers), folder("write_dir", write_dir),
-            scheduler)
+            scheduler, flag("profile_study", profile_study))
 
 
 def study(kind: str, draws: int, *, seed: int = 0, workers: int = 2, write_dir=None, progress=None,
