@@ -132,8 +132,8 @@ LIE_NB := notebooks/09_lie_groups_and_energy.ipynb
 LIE_FIGS := figures/attitude_slews.png
 
 # Longest first, so that `make -j2` keeps both cores busy to the end (benchmarks/build.py measures
-# each batch; README, "How make figures works": support and swarm about 70 s, maps 45, fleets 42,
-# each Kelly batch 38, numerics 25, lie 15, each sphere batch 13).
+# each batch; docs/developers.md, "How make figures works": support 140 s, swarm 105, maps 45, fleets 38,
+# each Kelly batch 33, numerics 21, lie 11, each sphere batch 10; fresh clone, 2026-12-21).
 FIGURES := $(SUPPORT_FIGS) $(SWARM_FIGS) $(MAPS_FIGS) $(FLEET_FIGS) $(KELLY_FIGS) $(NUMERICS_FIGS) $(LIE_FIGS) $(SPHERE_FIGS)
 # One `make figures` at a time in a tree: a second one, started while the first runs, stops at once
 # with a clear message instead of racing it for the same staging folders.
