@@ -49,6 +49,14 @@ CLAIM_COLUMNS = ("experiment", "claim", "kind", "reference", "source", "expected
 SOURCES = ("stated", "implied", "ours")
 KINDS = DATA / "claim_kinds.csv"
 READINGS = DATA / "claim_readings.csv"
+#: Every claims table of data/ (`<table>_claims.csv`): the model whose kinds it reads, and the notebook
+#: that judges it. Notebook 07, varp.results and the web edition read this one list.
+CLAIM_TABLES = {"kelly": ("kelly", "03_kelly_experiments"), "sphere": ("sphere", "04_sphere_mvarp"),
+                "swarm": ("swarm", "01_levine_swarm"), "fleet": ("fleet", "08_cooperative_varp"),
+                "sphere_fleet": ("sphere_fleet", "08_cooperative_varp"),
+                "attitude": ("so3", "09_lie_groups_and_energy"), "energy": ("energy", "09_lie_groups_and_energy"),
+                "corridor": ("kelly", "06_maps"), "numerics": ("numerics", "05_numerical_study"),
+                "profile": ("profile", "07_unstated_parameters")}
 
 
 def _rows(path: Path, columns) -> list[tuple[str, dict]]:
@@ -113,7 +121,7 @@ def read_kinds(path=KINDS, readings=READINGS) -> dict:
         reading["reading"] = raw["reading"]
         if any(r["reading"] == raw["reading"] for r in out[key]["readings"]):
             raise ValueError(f"{where}: reading {raw['reading']!r} of {raw['kind']!r} given twice")
-        if (reading["cls"] == "absolute") != (out[key]["cls"] == "absolute") and out[key]["cls"] == "absolute":
+        if out[key]["cls"] == "absolute" and reading["cls"] != "absolute":
             raise ValueError(f"{where}: kind {raw['kind']!r} is absolute, so its claims have no reference "
                              f"for the {reading['cls']} reading {raw['reading']!r}")
         out[key]["readings"].append(reading)
@@ -287,6 +295,18 @@ def judged(c: dict, d: dict, metrics: dict) -> tuple:
         return value, ref_value, math.nan, "inconclusive" if math.isfinite(value) else "fails"
     ratio = value / ref_value
     return value, ref_value, ratio, verdict(ratio, d["op"], d["threshold"], d["margin"], c["negated"])
+
+
+def verdicts(c: dict, metrics: dict) -> dict:
+    """{reading: verdict} of claim `c` on computed metrics, its kind's own definition ("primary")
+    first, then each of its other readings.
+
+    >>> c = dict(experiment="a", negated=False, cls="absolute", metric="m", op="<=", threshold=0.5, margin=0.0,
+    ...          readings=[dict(reading="tight", cls="absolute", metric="m", op="<=", threshold=0.25, margin=0.0)])
+    >>> verdicts(c, {"a": {"m": 0.3}})
+    {'primary': 'holds', 'tight': 'fails'}
+    """
+    return {d["reading"]: judged(c, d, metrics)[3] for d in _measurements(c)}
 
 
 def agreement(verdicts: dict) -> str:

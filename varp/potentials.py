@@ -203,9 +203,15 @@ def decay(d, length: float, p: float = 1.0):
     return np.exp(-d / length) if p == 1.0 else np.exp(-(d / length) ** p)
 
 
+def shape_slope(r, p):
+    """p r^(p-1) exp(-r^p) at r = d / l: the profile's slope shape for an exponent p other than 1
+    (arrays of r and p alike; `varp.swarm.compiled._slope` is its twin inside numba)."""
+    return p * r ** (p - 1.0) * np.exp(-r ** p)
+
+
 def decay_slope(d, length: float, p: float = 1.0):
     """-l d/dd exp(-(d / l)^p) = p (d / l)^(p-1) exp(-(d / l)^p): exp(-d / l) for p = 1."""
-    return np.exp(-d / length) if p == 1.0 else p * (d / length) ** (p - 1.0) * np.exp(-(d / length) ** p)
+    return np.exp(-d / length) if p == 1.0 else shape_slope(d / length, p)
 
 
 def profile(d, Ca: float, la: float, Cr: float = 0.0, lr: float = 1.0, p: float = 1.0):
@@ -329,10 +335,8 @@ def planar_gradient(terms: tuple, x: float, y: float) -> tuple[float, float]:
             for c_over_l, length in pairs:
                 slope += c_over_l * exp(-d / length)
         else:                                   # another exponent p (section 2.1's other forms)
-            p = term[3]
             for c_over_l, length in pairs:
-                r = d / length
-                slope += c_over_l * p * r ** (p - 1.0) * exp(-r ** p)
+                slope += c_over_l * float(shape_slope(d / length, term[3]))
         f = slope / d
         gx += f * dx
         gy += f * dy

@@ -20,7 +20,6 @@ holds the computed one.
 
 from __future__ import annotations
 
-import math
 import re
 import sys
 from pathlib import Path
@@ -41,23 +40,13 @@ README = ROOT / "README.md"
 VALUES = DATA / "claim_values.csv"
 VALUE_COLUMNS = ["experiment", "claim", "metric", "value", "rule", "flips_at", "verdict", "readings", "agreement"]
 BEGIN, END = "<!-- results -->", "<!-- /results -->"
-#: Each claims table and the model whose kinds it reads (as notebook 07 lists them).
-TABLES = {"kelly": "kelly", "sphere": "sphere", "swarm": "swarm", "numerics": "numerics", "profile": "profile",
-          "fleet": "fleet",
-          "sphere_fleet": "sphere_fleet", "attitude": "so3", "energy": "energy", "corridor": "kelly"}
-#: The notebook that judges each table, for the links.
-NOTEBOOK = {"kelly": "03_kelly_experiments", "sphere": "04_sphere_mvarp", "swarm": "01_levine_swarm",
-            "numerics": "05_numerical_study", "profile": "07_unstated_parameters", "fleet": "08_cooperative_varp", "sphere_fleet": "08_cooperative_varp",
-            "attitude": "09_lie_groups_and_energy", "energy": "09_lie_groups_and_energy", "corridor": "06_maps"}
-
-
 def claims_data(data=DATA) -> pd.DataFrame:
     """One row per claim of every claims table: table, experiment, claim, kind, cls, source, verdict
     (recorded), agreement (recorded, or '' where the table does not record it), and for the Kelly and
     S^2 claims their support under each prior and their main driver (narrow prior)."""
     data = Path(data)
     rows = []
-    for table, model in TABLES.items():
+    for table, (model, _) in C.CLAIM_TABLES.items():
         for c in C.read_claims(data / f"{table}_claims.csv", model):
             rows.append(dict(table=table, experiment=c["experiment"], claim=c["claim"], kind=c["kind"],
                              cls=c["cls"], source=c["source"], verdict=c["expected"],
@@ -154,7 +143,7 @@ def section(data=DATA, values: pd.DataFrame | None = None) -> str:
             readings = row["readings"]
         else:
             value, readings = "–", "–"
-        link = f"[{r.experiment}: {r.claim}](notebooks/{NOTEBOOK[r.table]}.ipynb)"
+        link = f"[{r.experiment}: {r.claim}](notebooks/{C.CLAIM_TABLES[r.table][1]}.ipynb)"
         lines.append(f"| {link} | {r.verdict} | {value} | {readings} | {r.narrow} | {r.broad} | {r.driver} |")
     lucky = []
     for prior in ("narrow", "broad"):

@@ -324,9 +324,7 @@ def metrics(run, setup, settings: dict, names=None) -> dict:
     # Turning per metre over the window every run of the table has (the first common_window s).
     if want("turning_per_length_common"):
         common = slice(0, min(len(t), int(round(settings["common_window"] / h)) + 1))
-        length_common = path_length(x[common], y[common])
-        out["turning_per_length_common"] = (total_turning(theta[common]) / length_common
-                                            if length_common > 0 else NAN)
+        out["turning_per_length_common"] = turning_per_length(theta[common], x[common], y[common])
     # ... and on the approach alone: from the start to the first arrival (the whole run without one).
     if want("turning_per_length_approach"):
         out["turning_per_length_approach"] = turning_per_length(theta[before], x[before], y[before])

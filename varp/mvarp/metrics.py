@@ -389,16 +389,16 @@ def metrics(run, setup, settings: dict, names=None) -> dict:
         t_total = len(run) * h
         out["turning_rate"] = float(np.abs(turning).sum()) / t_total
         out["turning_roughness"] = float(np.abs(np.diff(turning)).sum()) / t_total
-        # Turning per unit length over the steps every run of the table has (the first common_steps).
-        n_common = min(int(settings["common_steps"]), len(run) - 1)   # a run shortened by an override
-        length = float(np.sum(Sphere(2).dist(positions(run)[:n_common], positions(run)[1:n_common + 1])))
-        out["turning_per_length_common"] = (float(np.abs(turning[:n_common]).sum()) / length
-                                            if length > 0 else NAN)
-        # ... and on the approach alone: the steps up to the first arrival (every step without one).
-        n_approach = len(run) - 1 if arr is None else min(arr, len(run) - 1)
-        length = float(np.sum(Sphere(2).dist(positions(run)[:n_approach], positions(run)[1:n_approach + 1])))
-        out["turning_per_length_approach"] = (float(np.abs(turning[:n_approach]).sum()) / length
-                                              if length > 0 else NAN)
+        # Turning per unit length over the first n steps: those every run of the table has (the first
+        # common_steps), and the approach alone (up to the first arrival, every step without one).
+        step_lengths = Sphere(2).dist(positions(run)[:-1], positions(run)[1:])
+
+        def per_length(n):
+            length = float(np.sum(step_lengths[:n]))
+            return float(np.abs(turning[:n]).sum()) / length if length > 0 else NAN
+
+        out["turning_per_length_common"] = per_length(min(int(settings["common_steps"]), len(run) - 1))
+        out["turning_per_length_approach"] = per_length(len(run) - 1 if arr is None else min(arr, len(run) - 1))
 
     if setup.obstacles:
         lr = min(o.lr for o in setup.obstacles)

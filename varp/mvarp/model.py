@@ -48,7 +48,7 @@ from .._checks import (
     positive_int,
 )
 from ..manifolds import Manifold, Sphere
-from ..potentials import Source, check_sources, profile
+from ..potentials import Source, check_sources, profile, shape_slope
 
 __all__ = ["Source", "ControlField", "control_field", "potential", "simulate", "heun_step", "columns", "METHODS"]
 
@@ -105,9 +105,8 @@ class ControlField:
             return np.zeros(0)
         if self._exponential:
             terms = self._coef * np.exp(-d[self._owner] * self._inv_length)
-        else:                                   # another exponent p (varp.potentials.decay_slope)
-            r = d[self._owner] * self._inv_length
-            terms = self._coef * self._p * r ** (self._p - 1.0) * np.exp(-r ** self._p)
+        else:                                   # another exponent p (varp.potentials.shape_slope)
+            terms = self._coef * shape_slope(d[self._owner] * self._inv_length, self._p)
         return np.bincount(self._owner, weights=terms, minlength=self._n)
 
     def potential_force(self, x) -> np.ndarray:

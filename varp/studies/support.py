@@ -159,26 +159,32 @@ def judge_draw(model: str, mode: str, seed: int, spread: float = 0.05, prior: st
     if mode == "unstated":
         priors = read_priors(model, prior=prior)
         return judge_values(model, draw_values(priors, seed), priors)
-    rows, claims, needed, build, scene, run, measure = _table(model)
+    rows, _, needed = _table(model)[:3]
     rng = np.random.default_rng([11, int(seed)])
     factors = dict(zip(STATED[model], rng.uniform(1 - spread, 1 + spread, len(STATED[model])).tolist()))
-    overrides = {e: _scaled(rows[e], factors) for e in needed}
-    found = {}
-    for e, names in needed.items():
-        setup = build(e, overrides[e], rows=rows)
-        found[e] = measure(run(setup), setup, names)
-    return [tuple(C.judged(c, d, found)[3] for d in C._measurements(c)) for c in claims]
+    return _judged(model, {e: _scaled(rows[e], factors) for e in needed})
 
 
 def judge_values(model: str, values: dict, priors: list) -> list[tuple]:
     """Every claim of `model`'s table judged with the unstated values `values` ({name: value} for
     each of `priors`): its verdicts under each reading, primary first, in the table's order."""
-    rows, claims, needed, build, scene, run, measure = _table(model)
-    found = {}
-    for e, names in needed.items():
-        setup = build(e, scene(rows[e], _applying(priors, values, e), e), rows=rows)
-        found[e] = measure(run(setup), setup, names)
-    return [tuple(C.judged(c, d, found)[3] for d in C._measurements(c)) for c in claims]
+    rows, _, needed, _, scene = _table(model)[:5]
+    return _judged(model, {e: scene(rows[e], _applying(priors, values, e), e) for e in needed})
+
+
+def _measured(model: str, experiment: str, overrides: dict, names) -> dict:
+    """The metrics `names` of one run of `model`'s `experiment` with `overrides`."""
+    rows, _, _, build, _, run, measure = _table(model)
+    setup = build(experiment, overrides, rows=rows)
+    return measure(run(setup), setup, names)
+
+
+def _judged(model: str, overrides: dict) -> list[tuple]:
+    """Every claim of `model`'s table judged on runs with `overrides` ({experiment: overrides}): its
+    verdicts, primary reading first (`varp.claims.verdicts`), in the table's order."""
+    _, claims, needed = _table(model)[:3]
+    found = {e: _measured(model, e, overrides[e], names) for e, names in needed.items()}
+    return [tuple(C.verdicts(c, found).values()) for c in claims]
 
 
 def prior_pairs(prior: str = "narrow") -> pd.DataFrame:
@@ -196,14 +202,13 @@ def prior_pairs(prior: str = "narrow") -> pd.DataFrame:
     - the route's scale and `reaches`: Fig 2's arrival time times the scale must stay within t_f.
     """
     prior = choice("prior", prior, PRIORS_NAMES)
-    priors = {p["name"]: p for p in read_priors("kelly", prior=prior)}
+    listed = read_priors("kelly", prior=prior)
+    priors = {p["name"]: p for p in listed}
     kinds = C.read_kinds()
-    rows = kelly_setups.kelly_rows()
-    chosen = {p["name"]: p["chosen"] for p in priors.values()}
-    found = {}
-    for e in ("fig02", "fig03"):
-        setup = kelly_setups.kelly_setup(e, kelly_setups.scene_overrides(rows[e], _applying(list(priors.values()), chosen, e), e), rows=rows)
-        found[e] = kelly_metrics(kelly_compiled.trajectory(setup), setup, read_settings(SETTINGS, "kelly"))
+    rows, scene = _table("kelly")[0], _table("kelly")[4]
+    chosen = {p["name"]: p["chosen"] for p in listed}
+    found = {e: _measured("kelly", e, scene(rows[e], _applying(listed, chosen, e), e), names)
+             for e, names in (("fig02", ["arrival_time"]), ("fig03", ["time_of_peak_right_lead"]))}
 
     def windows(kind):
         k = kinds[(kind, "kelly")]
@@ -310,7 +315,7 @@ def support(model: str, draws: int, *, mode: str = "unstated", seed: int = 0, sp
 def _readings_support(c: dict, verdicts: list) -> str:
     """'name share [low, high]' for each of a claim's other readings, from its per-draw verdicts."""
     parts = []
-    for j, d in enumerate(C._measurements(c)[1:], start=1):
+    for j, d in enumerate(c["readings"], start=1):
         k = sum(v[j] == "holds" for v in verdicts)
         low, high = C.wilson(k, len(verdicts))
         parts.append(f"{d['reading']} {k / len(verdicts):.3f} [{low:.3f}, {high:.3f}]")

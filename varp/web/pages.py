@@ -23,7 +23,7 @@ from pathlib import Path
 
 from docutils.nodes import make_id
 
-from ..claims import outward, read_claims, read_kinds
+from ..claims import CLAIM_TABLES, outward, read_claims, read_kinds
 from ..paths import DATA, FIGURES, ROOT
 from ..tables import read_rows
 
@@ -34,11 +34,6 @@ DOI = "10.3390/sym14020257"
 PAPER_FIGURES = tuple(f"fig{n:02d}" for n in range(2, 21))
 #: The tables whose rows make the paper's figures, and the notebook that runs them.
 EXPERIMENT_TABLES = {"kelly_experiments": "03_kelly_experiments", "sphere_experiments": "04_sphere_mvarp"}
-#: A claims table's model in data/claim_kinds.csv, where it is not the table's own name.
-CLAIM_MODELS = {"attitude": "so3", "corridor": "kelly", "numerics": "numerics", "profile": "profile"}
-#: The notebook that judges each claims table.
-CLAIM_NOTEBOOKS = {"kelly": "03", "sphere": "04", "swarm": "01", "fleet": "08", "sphere_fleet": "08",
-                   "attitude": "09", "energy": "09", "corridor": "06", "numerics": "05", "profile": "07"}
 VERDICT_ORDER = ("holds", "fails", "inconclusive", "holds by construction", "fails by construction")
 
 
@@ -90,17 +85,18 @@ def claims_records(data=DATA) -> list[dict]:
         raise ValueError(f"{data}: no *_claims.csv tables")
     for path in tables:
         table = path.name.removesuffix("_claims.csv")
-        if table not in CLAIM_NOTEBOOKS:
-            raise ValueError(f"{path}: no notebook is known for this claims table (add it to CLAIM_NOTEBOOKS)")
-        for n, c in enumerate(read_claims(path, CLAIM_MODELS.get(table, table), kinds), start=1):
+        if table not in CLAIM_TABLES:
+            raise ValueError(f"{path}: no notebook is known for this claims table (add it to "
+                             "varp.claims.CLAIM_TABLES)")
+        model, notebook = CLAIM_TABLES[table]
+        for n, c in enumerate(read_claims(path, model, kinds), start=1):
             verdict = c["expected"] + (" by construction" if c["cls"] == "construction" else "")
             v = values.get((c["experiment"], c["claim"]))
             out.append(dict(table=table, row=n, id=f"claim-{table}-{n}", experiment=c["experiment"],
                             claim=c["claim"], kind=c["kind"], source=c["source"], verdict=verdict,
                             value=v["value"] if v else "", rule=v["rule"] if v else "",
                             support=support.get((c["experiment"], c["claim"]), ""), why=c["why"],
-                            finding=finding(c, verdict, v, CLAIM_NOTEBOOKS[table]),
-                            notebook=CLAIM_NOTEBOOKS[table]))
+                            finding=finding(c, verdict, v, notebook[:2]), notebook=notebook))
     return out
 
 
@@ -238,8 +234,9 @@ def raw_html(body: str) -> str:
 
 
 def html_table(columns: list, rows: list[list], row_ids: list | None = None, table_id: str = "",
-               css: str = "") -> str:
-    """A plain HTML table; cells are escaped text, or HTML when given as ('html', markup).
+               css: str = "", row_data: list | None = None) -> str:
+    """A plain HTML table; cells are escaped text, or HTML when given as ('html', markup). `row_data`
+    gives each row `data-*` attributes ({"source": "stated"} -> data-source="stated").
 
     >>> print(html_table(["a", "b"], [["x<y", ("html", "<i>z</i>")]], ["row-1"]))
     <table>
@@ -252,7 +249,9 @@ def html_table(columns: list, rows: list[list], row_ids: list | None = None, tab
     def cell(value):
         return value[1] if isinstance(value, tuple) else html.escape(str(value))
     def open_row(i):
-        return f'<tr id="{row_ids[i]}">' if row_ids else "<tr>"
+        attrs = f' id="{row_ids[i]}"' if row_ids else ""
+        attrs += "".join(f' data-{k}="{html.escape(str(v))}"' for k, v in (row_data[i] if row_data else {}).items())
+        return f"<tr{attrs}>"
     head = "".join(f"<th>{html.escape(c)}</th>" for c in columns)
     body = "\n".join(open_row(i) + "".join(f"<td>{cell(v)}</td>" for v in row) + "</tr>"
                      for i, row in enumerate(rows))
@@ -394,7 +393,7 @@ def claims_page(records: list[dict]) -> str:
     """The claims page: one table of every claim (its source, kind, measured value, rule, verdict,
     support and finding), a "stated claims only" filter on by default, a text filter and sortable
     columns (static/claims.js)."""
-    rows = [[("html", link(f"notebooks/{notebook_file(r['notebook'])}.html", r["table"])),
+    rows = [[("html", link(f"notebooks/{r['notebook']}.html", r["table"])),
              ("html", link(f"tables/{r['table']}_claims.html#row-{r['row']}", r["experiment"])),
              ("html", f"<details><summary>{html.escape(r['claim'])}</summary>{html.escape(r['why'])}</details>"),
              r["source"], r["kind"], r["value"] or "–", r["rule"] or "–", ("html", verdict_badge(r["verdict"])),
@@ -404,10 +403,9 @@ def claims_page(records: list[dict]) -> str:
                 '<input id="claims-filter" type="search" placeholder="a word: fails, fig08, reaches ..." '
                 'autocomplete="off"> <span id="claims-count"></span></p>')
     ids = [r["id"] for r in records]
-    table = html_table(list(CLAIM_COLUMNS), rows, ids, table_id="claims", css="claims-table sortable")
     # each row says its source, for the "stated claims only" box
-    for r in records:
-        table = table.replace(f'<tr id="{r["id"]}">', f'<tr id="{r["id"]}" data-source="{r["source"]}">', 1)
+    table = html_table(list(CLAIM_COLUMNS), rows, ids, table_id="claims", css="claims-table sortable",
+                       row_data=[{"source": r["source"]} for r in records])
     return "\n".join([
         "---", "hide-toc: true", "---", "", "# The claims", "",
         f"Every claim of the report, by source: {source_counts(records)}. *Stated*: "
@@ -418,14 +416,6 @@ def claims_page(records: list[dict]) -> str:
         "draws of the unstated values in which the claim holds, under the narrow and the broad prior. "
         "Type into the box to keep the rows that contain the text; click a column's header to sort by it.", "",
         raw_html(controls + "\n" + f'<div class="table-scroll">{table}</div>'), ""])
-
-
-def notebook_file(number: str, notebooks=NOTEBOOKS) -> str:
-    """The notebook whose name starts with `number` ('03' -> '03_kelly_experiments')."""
-    found = sorted(p.stem for p in Path(notebooks).glob(f"{number}_*.ipynb"))
-    if len(found) != 1:
-        raise ValueError(f"{notebooks}: expected one notebook numbered {number}, found {found}")
-    return found[0]
 
 
 def table_page(path) -> str:
