@@ -78,7 +78,7 @@ $(STAMP): environment.txt
 # so editing one row reruns only that row's figure (see run_batch below).
 # Each notebook depends on the shared core (varp/*.py) and on every module of the parts it uses, so
 # these lists follow the package's folders and cannot drift from the imports.
-CORE_SRC := $(wildcard varp/*.py) data/metric_settings.csv data/claim_kinds.csv data/claim_readings.csv
+CORE_SRC := $(wildcard varp/*.py) varp/report.mplstyle data/metric_settings.csv data/claim_kinds.csv data/claim_readings.csv
 KELLY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py) data/kelly_claims.csv
 KELLY_NB := notebooks/03_kelly_experiments.ipynb
 KELLY_IDS := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {print $$1}' data/kelly_experiments.csv)
@@ -113,7 +113,7 @@ MAPS_FIGS := $(addprefix figures/maps_,basin_fig08.png basin_fig09.png basin_fig
 # Notebook 07 (the support study) also writes its three tables into data/.
 SUPPORT_SRC := $(NUMERICS_SRC) data/unstated_priors.csv $(wildcard varp/fleets/*.py)   # support.py imports the fleets
 SUPPORT_NB := notebooks/07_unstated_parameters.ipynb
-SUPPORT_FIGS := figures/support_unstated.png figures/support_drivers.png figures/support_perturbed.png
+SUPPORT_FIGS := $(addprefix figures/support_,unstated_kelly.png unstated_sphere.png drivers.png perturbed_kelly.png perturbed_sphere.png)
 SUPPORT_DATA := data/claim_support.csv data/claim_drivers.csv data/claim_robustness.csv
 SUPPORT_PARAMS := -p draws 200 -p robustness_draws 50 -p profile_study False -p write_dir ../build/staging/support
 

@@ -14,13 +14,13 @@ import matplotlib.figure
 import nbformat
 import pytest
 
-from varp.io import save_figure
+from varp.figures import save_figure
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def test_save_figure_leaves_nothing_when_writing_fails(tmp_path, monkeypatch):
-    fig = matplotlib.figure.Figure(figsize=(2, 2))
+    fig = matplotlib.figure.Figure(figsize=(2, 2), layout="constrained")   # nothing cut at its edge
     fig.add_subplot().plot([0, 1], [0, 1])
 
     def broken_savefig(fname, **kwargs):
@@ -34,7 +34,7 @@ def test_save_figure_leaves_nothing_when_writing_fails(tmp_path, monkeypatch):
 
 
 def test_save_figure_gives_the_same_bytes_twice(tmp_path):
-    fig = matplotlib.figure.Figure(figsize=(3, 2))
+    fig = matplotlib.figure.Figure(figsize=(3, 2), layout="constrained")
     ax = fig.add_subplot()
     ax.plot([0, 1, 2], [2, 0, 1])
     ax.set_title("same inputs, same bytes")

@@ -249,4 +249,4 @@ def test_notebook_07_runs_a_few_draws_through_papermill(tmp_path):
     for name, n in (("claim_support.csv", 2), ("claim_robustness.csv", 1)):
         table = pd.read_csv(tmp_path / name)
         assert set(table["model"]) == {"kelly", "sphere"} and (table["draws"] == n).all()
-    assert (tmp_path / "support_unstated.png").stat().st_size > 10_000
+    assert all((tmp_path / f"support_unstated_{m}.png").stat().st_size > 10_000 for m in ("kelly", "sphere"))

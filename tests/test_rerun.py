@@ -16,7 +16,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def texts(fig) -> str:
-    return "\n".join(t.get_text() for t in fig.findobj(matplotlib.text.Text))
+    """Every text of a figure, its whitespace runs made one space (a header wraps long lines)."""
+    return " ".join(" ".join(t.get_text() for t in fig.findobj(matplotlib.text.Text)).split())
 
 
 def test_a_kelly_rerun_shows_the_alpha_it_ran(capsys):

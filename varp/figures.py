@@ -1,5 +1,7 @@
-"""What every figure of the report shares: one matplotlib style (`report.mplstyle`), the colour
-scale of a potential, and titles that carry a caption's parameters in the paper's symbols.
+"""What every figure of the report shares: one matplotlib style (`report.mplstyle`), the page it is
+laid out for (7.2 in wide, no text under 7 pt: `print_check`), a header with each claim's verdict
+(`header`), the colour scale of a potential, titles that carry a caption's parameters in the paper's
+symbols, and the saving (`save_figure`: checked, atomic, the same bytes for the same figure).
 
 A title marks with a dagger (†) the values the paper does not state, which we chose (each table's
 `chosen` column says which, its `why` column why):
@@ -24,6 +26,13 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib import colors, style
+from matplotlib.backends.backend_agg import RendererAgg
+from matplotlib.cm import ScalarMappable
+from matplotlib.figure import FigureBase
+from matplotlib.font_manager import FontProperties
+from matplotlib.text import Text
+
+from .io import atomic_path
 
 STYLE = Path(__file__).with_name("report.mplstyle")
 CHOSEN_NOTE = "† our choice: the paper does not state it"
@@ -42,23 +51,19 @@ PIT_CMAP = colors.ListedColormap(POTENTIAL_CMAP(np.linspace(0.0, 0.5, 128)), nam
 SPIKE_CMAP = colors.ListedColormap(POTENTIAL_CMAP(np.linspace(0.5, 1.0, 128)), name="varp_potential_spike")
 
 
-def with_chosen_note(title: str, *texts: str) -> str:
-    """`title`, and a line saying what † means when it or any of `texts` (panel titles) has one.
-
-    >>> with_chosen_note("Fig 2", "target (12, 12)†").splitlines()[-1] == CHOSEN_NOTE
-    True
-    >>> with_chosen_note("Fig 2", "alpha = 0.2")
-    'Fig 2'
-    """
-    return title + (f"\n{CHOSEN_NOTE}" if any("†" in t for t in (title, *texts)) else "")
-
-
 def styled(draw):
-    """Draw a figure under the report's style (a decorator for the figure functions)."""
+    """Draw a figure under the report's style (a decorator for the figure functions); a figure title
+    too long for the page is wrapped."""
     @functools.wraps(draw)
     def wrapper(*args, **kwargs):
         with style.context(STYLE):
-            return draw(*args, **kwargs)
+            fig = draw(*args, **kwargs)
+            title = fig.get_suptitle() if isinstance(fig, FigureBase) else ""
+            if title:
+                width = fig.get_size_inches()[0] - 0.25
+                fig.suptitle("\n".join(line for part in title.split("\n")
+                                        for line in wrap(part, 9.0, width=width, indent="")))
+            return fig
     return wrapper
 
 
@@ -149,3 +154,313 @@ def symbols(text: str) -> str:
     text = _PI.sub("π", _GREEK.sub(lambda m: f"$\\{m.group(1)}$", text))
     return _RANGES.sub(lambda m: "$" + ("C" if m.group(1) == "C" else "\\ell") + f"_{m.group(2)}"
                        + (m.group(3) or "") + "$", text)
+
+
+# ---------------------------------------------------------------- print size
+#: The page a figure is laid out for (inches): a journal's full text width, and a page's height
+#: less its caption. No text of a saved figure is smaller than SMALLEST_FONT points at that size.
+PAGE_WIDTH = 7.2
+PAGE_HEIGHT = 9.0
+SMALLEST_FONT = 7.0
+
+#: Okabe and Ito's palette, safe for the common colour-vision deficiencies (the style's colour cycle).
+OKABE_ITO = {"blue": "#0072B2", "orange": "#E69F00", "green": "#009E73", "vermillion": "#D55E00",
+             "purple": "#CC79A7", "sky": "#56B4E9", "yellow": "#F0E442", "black": "#000000"}
+
+#: A verdict's mark and colour: the mark tells it without the colour.
+VERDICT_MARK = {"holds": "✓", "fails": "✗", "inconclusive": "?"}
+VERDICT_COLOUR = {"holds": OKABE_ITO["green"], "fails": OKABE_ITO["vermillion"], "inconclusive": "0.35"}
+
+
+def texts_of(fig) -> list:
+    """Every non-empty text a drawing of the figure draws (titles, labels, tick labels, legends):
+    recorded as matplotlib draws them, so a hidden axis' labels do not count.
+
+    >>> import matplotlib.figure
+    >>> fig = matplotlib.figure.Figure(figsize=(2, 2))
+    >>> _ = fig.suptitle("hello", fontsize=8)
+    >>> [t.get_text() for t in texts_of(fig)]
+    ['hello']
+    """
+    drawn = []
+    draw = Text.draw
+
+    def recording(self, renderer):
+        if self.get_visible() and self.get_text().strip():
+            drawn.append(self)
+        return draw(self, renderer)
+    Text.draw = recording
+    try:
+        fig.draw_without_rendering()
+    finally:
+        Text.draw = draw
+    return list(dict.fromkeys(drawn))
+
+
+def print_check(fig, name: str = "figure") -> float:
+    """Refuse a figure that is not laid out for the report's page: wider than PAGE_WIDTH, taller than
+    PAGE_HEIGHT, or with any text under SMALLEST_FONT points at that size. Returns its smallest font.
+
+    >>> import matplotlib.figure
+    >>> fig = matplotlib.figure.Figure(figsize=(7.2, 3))
+    >>> _ = fig.suptitle("seven points", fontsize=7)
+    >>> print_check(fig)
+    7.0
+    >>> _ = fig.text(0.5, 0.5, "six points", fontsize=6)
+    >>> print_check(fig, "fig99.png")
+    Traceback (most recent call last):
+    ...
+    ValueError: fig99.png: text under 7 pt at print size: 'six points' at 6 pt
+    >>> _ = fig.texts[-1].set(fontsize=8, x=0.97)
+    >>> print_check(fig, "fig99.png")
+    Traceback (most recent call last):
+    ...
+    ValueError: fig99.png: text cut at the figure's edge: 'six points'
+    >>> print_check(matplotlib.figure.Figure(figsize=(15, 11.2)), "fig03.png")
+    Traceback (most recent call last):
+    ...
+    ValueError: fig03.png: 15 x 11.2 in; the report's page takes at most 7.2 x 9 in
+    """
+    w, h = (float(v) for v in fig.get_size_inches())
+    if w > PAGE_WIDTH + 1e-9 or h > PAGE_HEIGHT + 1e-9:
+        raise ValueError(f"{name}: {w:g} x {h:g} in; the report's page takes at most "
+                         f"{PAGE_WIDTH:g} x {PAGE_HEIGHT:g} in")
+    texts = texts_of(fig)
+    if not texts:
+        return SMALLEST_FONT
+    small = min(texts, key=lambda t: t.get_fontsize())
+    if small.get_fontsize() < SMALLEST_FONT - 1e-9:
+        raise ValueError(f"{name}: text under {SMALLEST_FONT:g} pt at print size: "
+                         f"{small.get_text()[:60]!r} at {small.get_fontsize():g} pt")
+    box = fig.bbox
+    cut = [t for t in texts if not _inside(t.get_window_extent(), box)]
+    if cut:
+        raise ValueError(f"{name}: text cut at the figure's edge: " + "; ".join(repr(t.get_text()[:60]) for t in cut[:3]))
+    return float(small.get_fontsize())
+
+
+def _inside(extent, box, slack: float = 2.0) -> bool:
+    """Whether a text's extent (display units) lies within the figure's box, give or take `slack` px."""
+    return (extent.x0 >= box.x0 - slack and extent.x1 <= box.x1 + slack
+            and extent.y0 >= box.y0 - slack and extent.y1 <= box.y1 + slack)
+
+
+# ---------------------------------------------------------------- the header: title, caption, verdicts
+def text_width(text: str, size: float, weight: str = "normal") -> float:
+    """The width in points of a line of text (mathtext included) at `size` points, as the PNG draws it
+    (at 150 dpi the hinted glyphs are some 4 % wider than the PDF's), in the style's fonts."""
+    dpi = 150
+    with style.context(STYLE):
+        w = RendererAgg(10, 10, dpi).get_text_width_height_descent(
+            text, FontProperties(size=size, weight=weight), ismath=text.count("$") >= 2)[0]
+    return 72.0 * float(w) / dpi
+
+
+def wrap(text: str, size: float, width: float = PAGE_WIDTH - 0.25, indent: str = "    ",
+         weight: str = "normal") -> list:
+    """Lines of `text` that each fit `width` inches at `size` points (words kept whole; mathtext spans,
+    which hold no spaces, too); a continued line starts with `indent`.
+
+    >>> wrap("short", 7)
+    ['short']
+    >>> len(wrap("word " * 60, 7)) > 1
+    True
+    """
+    lines = []
+    for paragraph in text.split("\n"):
+        line = ""
+        for word in paragraph.split(" "):
+            trial = f"{line} {word}" if line else word
+            if line and text_width(trial, size, weight) > 72.0 * width:
+                lines.append(line)
+                line = indent + word
+            else:
+                line = trial
+        lines.append(line)
+    return lines
+
+
+def verdict_line(r) -> tuple:
+    """One claim's verdict as a figure shows it: (verdict, text), with the measured value against the
+    rule, from a row of a claims table (`varp.claims.evaluate`).
+
+    >>> verdict_line({"verdict": "fails", "claim": "reaches the target by t_f", "metric": "min_target_distance",
+    ...               "value": 10.1, "rule": "<= 0.5 ±10%", "cls": "absolute", "source": "implied"})
+    ('fails', '✗ fails: (implied) reaches the target by t_f. Measured: min target distance = 10.1; holds if <= 0.5 ±10%')
+    """
+    value = r["value"]
+    shown = "undefined" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.3g}"
+    source = r.get("source", "stated")
+    claim = r["claim"] if source == "stated" or r["claim"].startswith("(") else f"({source}) {r['claim']}"
+    note = " [by construction: follows from the parameters]" if r.get("cls") == "construction" else ""
+    return r["verdict"], (f"{VERDICT_MARK[r['verdict']]} {r['verdict']}: {claim}. Measured: "
+                          f"{r['metric'].replace('_', ' ')} = {shown}; holds if {r['rule']}{note}")
+
+
+def verdict_summary(table) -> str:
+    """'3 of 5 claims hold, 2 fail' (by-construction claims counted apart).
+
+    >>> import pandas as pd
+    >>> verdict_summary(pd.DataFrame({"verdict": ["holds", "fails", "holds"], "cls": ["absolute"] * 3}))
+    'claims: 2 of 3 hold, 1 fails'
+    """
+    judged = table[table["cls"] != "construction"]
+    counts = judged["verdict"].value_counts()
+    parts = [f"{counts.get('holds', 0)} of {len(judged)} hold"]
+    parts += [f"{counts[v]} {'fails' if counts[v] == 1 else 'fail'}" if v == "fails" else f"{counts[v]} {v}"
+              for v in ("fails", "inconclusive") if counts.get(v, 0)]
+    built = len(table) - len(judged)
+    return "claims: " + ", ".join(parts) + (f"; {built} by construction" if built else "")
+
+
+HEADER_SIZES = {"title": 9.0, "caption": 7.0, "verdict": 7.0}
+LINE_SPACING = 1.32
+MATH_SPACING = 1.55
+
+
+def header(fig, title: str, caption: str = "", table=None, source: str = "", texts=(), body_height=None):
+    """Split `fig` into a header and a body and return the body (a subfigure to draw the panels in);
+    with `body_height` (inches) the figure is made as tall as the header and that body (at most the
+    page's height).
+
+    The header holds the title (the outcome first: how many claims hold), the caption's parameters in
+    one line (shared by every panel, so panel titles keep only what differs; with what † means when
+    it, the title or any of `texts`, the panel titles, has one) and one line per claim of `table` (a
+    claims table, `varp.claims.evaluate`): its verdict, mark and colour, the measured value and the rule. The lines are kept on the figure (`fig.verdicts`) for the saved file's metadata.
+    """
+    lines = []
+    if any("†" in t for t in (title, caption, *texts)):     # what the dagger means, once per figure
+        caption = (caption + "; " if caption else "") + CHOSEN_NOTE
+    if table is not None and len(table):
+        title = f"{title} — {verdict_summary(table)}"
+    lines += [(t, "title", "black") for t in wrap(title, HEADER_SIZES["title"], weight="bold")]
+    if caption:
+        lines += [(t, "caption", "0.25") for t in wrap(caption, HEADER_SIZES["caption"])]
+    fig.verdicts = []
+    if table is not None:
+        several = table["experiment"].nunique() > 1      # a figure of panels: say whose claim it is
+        for r in table.to_dict("records"):
+            verdict, text = verdict_line(r)
+            text = f"{r['experiment']} {text}" if several else text
+            fig.verdicts.append(f"{r['experiment']}: {verdict}: {r['claim']}")
+            lines += [(t, "verdict", VERDICT_COLOUR[verdict]) for t in wrap(symbols(text), HEADER_SIZES["verdict"])]
+        if source:
+            lines.append((f"verdicts: {source}, judged by varp.claims on this run" if len(table)
+                          else f"no claim about this figure in {source}: a study of ours, not judged",
+                          "caption", "0.35"))
+    # a line with mathtext (sub- and superscripts) takes more room, or its scripts touch the next line
+    heights = [HEADER_SIZES[kind] * (MATH_SPACING if "$" in text else LINE_SPACING) / 72.0 for text, kind, _ in lines]
+    top_in = sum(heights) + 0.1
+    if body_height is not None:
+        fig.set_size_inches(fig.get_size_inches()[0], min(PAGE_HEIGHT, top_in + body_height))
+    W, H = fig.get_size_inches()
+    head, body = fig.subfigures(2, 1, height_ratios=[top_in, H - top_in], hspace=0.0)
+    y = 1.0 - 0.05 / top_in
+    for (text, kind, colour), h in zip(lines, heights):
+        head.text(0.08 / W, y, text, fontsize=HEADER_SIZES[kind], color=colour, ha="left", va="top",
+                  fontweight="bold" if kind == "title" else "normal")
+        y -= h / top_in
+    return body
+
+
+def titled(fig, title, claims=None, source: str = "", body_height=None):
+    """A figure's title: a plain title when no claims are given, else the header of `header` (the title
+    with how many claims hold and one line per claim); returns what to draw the panels in."""
+    if claims is None:
+        if title:
+            fig.suptitle(title)
+        return fig
+    return header(fig, title or "", "", claims, source, body_height=body_height)
+
+
+def potential_colorbar(fig, norm, cmap, ax, label: str, **kwargs):
+    """A potential's colour bar, ticked on both halves of a two-slope scale (the pit below the far
+    field, the spikes above it, each linear on its own half, so the bar says it is not linear)."""
+    bar = fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=ax, **kwargs)
+    if isinstance(norm, colors.TwoSlopeNorm):
+        lo, mid, hi = float(norm.vmin), float(norm.vcenter), float(norm.vmax)
+        bar.set_ticks([lo, (lo + mid) / 2, mid, (mid + hi) / 2, hi],
+                      labels=[f"{v:.2g}" for v in (lo, (lo + mid) / 2, mid, (mid + hi) / 2, hi)])
+        label += f"\nnon-linear: each side of {mid:g} linear"
+    bar.set_label(label, fontsize=7)
+    bar.ax.tick_params(labelsize=7)
+    return bar
+
+
+# ---------------------------------------------------------------- saving
+DPI = 150     # a 7.2 in figure is 1080 px wide: 7 pt text is 15 px tall
+
+
+def save_figure(fig, path, dpi: int = DPI) -> Path:
+    """Save a matplotlib Figure to `path` atomically, in the format its suffix names (PNG, or a vector
+    PDF for print), without varying metadata.
+
+    The figure must be laid out for the report's page (`varp.figures.print_check`: at most 7.2 x 9 in,
+    no text under 7 pt), or nothing is written. The file's metadata records its smallest font, and the
+    verdicts the figure shows (`varp.figures.header`), one per line: the PNG's 'Comment' and
+    'Description', the PDF's 'Keywords' and 'Subject'.
+
+    >>> import matplotlib.figure, tempfile, pathlib
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "empty.png"
+    >>> save_figure(matplotlib.figure.Figure(figsize=(1, 1)), out).name
+    'empty.png'
+    >>> a = save_figure(matplotlib.figure.Figure(figsize=(1, 1)), out.with_suffix(".pdf")).read_bytes()
+    >>> a == save_figure(matplotlib.figure.Figure(figsize=(1, 1)), out.with_suffix(".pdf")).read_bytes()
+    True
+    >>> save_figure(matplotlib.figure.Figure(figsize=(8, 1)), out)
+    Traceback (most recent call last):
+    ...
+    ValueError: empty.png: 8 x 1 in; the report's page takes at most 7.2 x 9 in
+    """
+    path = Path(path)
+    fmt = path.suffix.lstrip(".").lower() or "png"
+    smallest = print_check(fig, path.name)
+    fonts = f"smallest font {smallest:g} pt; {fig.get_size_inches()[0]:g} x {fig.get_size_inches()[1]:g} in"
+    verdicts = "\n".join(getattr(fig, "verdicts", ()))
+    # No field that changes from run to run or from machine to machine: same figure, same bytes.
+    metadata = {"png": {"Software": None, "Comment": fonts, **({"Description": verdicts} if verdicts else {})},
+                "pdf": {"Creator": None, "Producer": None, "CreationDate": None, "ModDate": None,
+                        "Keywords": fonts, **({"Subject": verdicts} if verdicts else {})},
+                "svg": {"Creator": None, "Date": None}}.get(fmt)
+    with atomic_path(path, suffix=f".{fmt}") as tmp:
+        fig.savefig(tmp, format=fmt, dpi=dpi, metadata=metadata)
+    return path
+
+
+def save_into(figures_dir, name: str, fig):
+    """Save `fig` as `figures_dir`/`name` (atomically, as `save_figure`) and return it, so that a
+    notebook cell shows it; with `figures_dir` None (nbval's runs) nothing is drawn or written.
+
+    >>> import matplotlib.figure
+    >>> fig = matplotlib.figure.Figure(figsize=(1, 1))
+    >>> save_into(None, "nothing.png", fig) is fig
+    True
+    """
+    if figures_dir is not None:
+        save_figure(fig, Path(figures_dir) / name)
+    return fig
+
+
+def save_paper_figure(fig, figures_dir, name: str) -> Path:
+    """A figure of the paper's (Figures 2-20): `name`.png for the screen and `name`.pdf, a vector copy
+    for print (the potential's surface or image stays a raster inside it).
+
+    A constrained layout with colour bars and insets settles on its second pass, so the layout runs
+    twice and is then frozen: the PNG, the PDF and the notebook's preview show the same, settled,
+    layout, and none of them pays for a third pass (about 0.35 s on Figs 2-14)."""
+    settle_layout(fig)
+    png = save_figure(fig, Path(figures_dir) / f"{name}.png")
+    save_figure(fig, Path(figures_dir) / f"{name}.pdf")
+    return png
+
+
+def settle_layout(fig, passes: int = 2) -> None:
+    """Run a figure's layout engine `passes` times, then freeze its positions (no engine), so that
+    every later draw shows this layout without recomputing it."""
+    engine = fig.get_layout_engine()
+    if engine is None or type(engine).__name__ == "PlaceHolderLayoutEngine":   # frozen already
+        return
+    fig.set_dpi(DPI)        # text extents (and so the layout) at the dpi the PNG is saved at
+    for _ in range(passes):
+        engine.execute(fig)
+    fig.set_layout_engine("none")

@@ -8,11 +8,13 @@ import math
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..figures import styled
+from ..figures import OKABE_ITO, PAGE_WIDTH, header, styled
 from . import metrics as AM
 from .model import boresight
 
-COLOURS = {"slew": "#1f77b4", "subgroup": "#2ca02c", "forbidden": "#9467bd", "cone": "#d62728"}
+COLOURS = {"slew": OKABE_ITO["blue"], "subgroup": OKABE_ITO["green"], "forbidden": OKABE_ITO["purple"],
+           "cone": OKABE_ITO["vermillion"]}
+STYLES = {"slew": "-", "subgroup": "--", "forbidden": "-.", "cone": ":"}
 
 
 def _basis(view: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -44,11 +46,13 @@ def _circle(centre, radius):
 
 
 @styled
-def boresight_figure(items, title: str = "") -> Figure:
-    """items: [(experiment, run, setup)]. Left: the boresight b = R e_z on S^2 (seen from the Sun's side)
-    with the keep-out cone; right: the distance to the target attitude and the Sun angle against time."""
-    fig = Figure(figsize=(12.5, 5.6), layout="constrained")
-    ax, ad, asun = fig.add_subplot(1, 2, 1), fig.add_subplot(2, 2, 2), fig.add_subplot(2, 2, 4)
+def boresight_figure(items, title: str = "", claims=None) -> Figure:
+    """items: [(experiment, run, setup)]. A header (the title with how many claims hold, one line per
+    claim of `claims`); left: the boresight b = R e_z on S^2 (seen from the Sun's side) with the
+    keep-out cone; right: the distance to the target attitude and the Sun angle against time."""
+    fig = Figure(figsize=(PAGE_WIDTH, 4.4), layout="constrained")
+    body = header(fig, title, "", claims, "data/attitude_claims.csv", body_height=4.3)
+    ax, ad, asun = body.add_subplot(1, 2, 1), body.add_subplot(2, 2, 2), body.add_subplot(2, 2, 4)
     setup0 = items[0][2]
     sun = np.asarray(setup0.cone.sun)
     b0 = boresight(np.asarray(setup0.x0))
@@ -73,29 +77,30 @@ def boresight_figure(items, title: str = "") -> Figure:
     ax.plot(sun @ e1, sun @ e2, marker="*", ms=16, color="#e6a700", ls="", label="Sun direction")
     for name, run, setup in items:
         b = boresight(AM.attitudes(run))
-        _project(ax, b, view, e1, e2, color=COLOURS.get(name, "k"), lw=1.8, label=name)
+        _project(ax, b, view, e1, e2, color=COLOURS.get(name, "k"), lw=1.5, label=name)
         tt = run["t"].to_numpy()
-        ad.plot(tt, np.degrees(AM.target_distance(run, setup)), color=COLOURS.get(name, "k"), lw=1.4, label=name)
-        asun.plot(tt, AM.sun_angle_deg(run, setup), color=COLOURS.get(name, "k"), lw=1.4, label=name)
+        ad.plot(tt, np.degrees(AM.target_distance(run, setup)), color=COLOURS.get(name, "k"), lw=1.1,
+                ls=STYLES.get(name, "-"), label=name)
+        asun.plot(tt, AM.sun_angle_deg(run, setup), color=COLOURS.get(name, "k"), lw=1.1,
+                  ls=STYLES.get(name, "-"), label=name)
     ax.plot(b0 @ e1, b0 @ e2, "ko", ms=7, label="boresight at the start")
     ax.plot(bT @ e1, bT @ e2, marker="X", color="k", ms=10, ls="", label="boresight at the target attitude")
     ax.set_aspect("equal")
     ax.set_axis_off()
-    ax.set_title("the boresight $b = R\\,e_z$ on the sphere (dotted: far side)", fontsize=10)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.0), fontsize=8, ncol=3, frameon=False)
+    ax.set_title("the boresight $b = R\\,e_z$ on the sphere\n(dotted: far side)")
+    body.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncols=4, frameon=False)
     ad.set_ylabel("$d(R, R_T)$ (deg)")
-    ad.set_title("distance to the target attitude", fontsize=10)
+    ad.set_title("distance to the target attitude")
     ad.axhline(math.degrees(0.1), color="0.4", lw=0.8, ls="--")
-    ad.text(0.99, 0.07, "arrival radius 0.1 rad", transform=ad.transAxes, ha="right", fontsize=8, color="0.3")
-    ad.legend(fontsize=8, loc="upper right")
+    ad.annotate("arrival radius 0.1 rad", (1.0, math.degrees(0.1)), xycoords=("axes fraction", "data"),
+                xytext=(-2, 3), textcoords="offset points", ha="right", va="bottom", fontsize=7, color="0.3")
+    ad.legend(loc="upper right")
     asun.axhspan(0.0, setup0.cone.cone_deg, color="#ffd54f", alpha=0.5, lw=0)
-    asun.text(0.99, 0.04, "inside the cone", transform=asun.transAxes, ha="right", fontsize=8, color="#8a6500")
+    asun.text(0.99, 0.04, "inside the cone", transform=asun.transAxes, ha="right", fontsize=7, color="#8a6500")
     asun.set_ylim(0.0, None)
     asun.set_ylabel("angle (deg)")
-    asun.set_title("the boresight's angle to the Sun", fontsize=10)
+    asun.set_title("the boresight's angle to the Sun")
     asun.set_xlabel("t (s)")
     for a in (ad, asun):
         a.grid(alpha=0.3)
-    if title:
-        fig.suptitle(title)
     return fig

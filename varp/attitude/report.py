@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from .. import claims as C
-from ..io import save_into
+from ..figures import save_into
 from ..paths import DATA
 from .figures import boresight_figure
 from .metrics import metrics, subgroup_offset, target_distance
@@ -47,9 +47,10 @@ class AttitudeReport(C.ClaimsReport):
     def show(self, figure_name: str = "attitude_slews.png"):
         """Run, draw and judge every slew; returns the Figure."""
         items = [(e, self.run(e), self.setup(e)) for e in self.selected]
-        fig = boresight_figure(items, "M-VARP on SO(3): four slews from the identity (eq 52, h = 0.01)")
+        table = pd.concat([self.claims_table(e) for e in self.selected], ignore_index=True)
+        fig = boresight_figure(items, "M-VARP on SO(3): four slews from the identity (eq 52, h = 0.01)", table)
         save_into(self.figures_dir, figure_name, fig)
-        self.judge(pd.concat([self.claims_table(e) for e in self.selected], ignore_index=True))
+        self.judge(table)
         return fig
 
     def subgroup_growth(self, exp: str = "subgroup") -> pd.DataFrame:

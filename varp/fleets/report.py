@@ -9,11 +9,13 @@ formation the paper leaves unstated (`support`).
 
 from __future__ import annotations
 
+import re
+
 import pandas as pd
 
 from .. import claims as C
 from .._checks import whole_number
-from ..io import save_into
+from ..figures import save_into
 from ..paths import DATA
 from ..studies.support import support
 from .figures import fleet_figure, sphere_fleet_figure
@@ -22,6 +24,16 @@ from .setups import FLEET_TABLE, fleet_rows, fleet_setup, sphere_fleet_setup
 
 FLEET_CLAIMS = DATA / "fleet_claims.csv"
 SPHERE_FLEET_CLAIMS = DATA / "sphere_fleet_claims.csv"
+
+
+def unlettered(label: str) -> str:
+    """A row's label without the letter notebook 08's list gives it, which a figure's panel letters
+    would contradict.
+
+    >>> unlettered("(a') Fig 2's robot alone"), unlettered("five robots")
+    ("Fig 2's robot alone", 'five robots')
+    """
+    return re.sub(r"^\([a-z]'?\)\s*", "", label)
 
 
 def check_parameters(experiment, figures_dir, support_draws) -> tuple:
@@ -37,9 +49,9 @@ def show_sphere_fleet(experiment: str = "sphere_fleet", figures_dir=None):
     run = setup.simulate()
     claims = C.read_claims(SPHERE_FLEET_CLAIMS, "sphere_fleet")
     keep = C.kind_of(C.read_kinds(), "keeps_apart", "sphere_fleet")["threshold"] * setup.row["lr_pair"]
-    fig = sphere_fleet_figure(run, setup, f"{setup.row['label']} ({experiment})", keep)
-    save_into(figures_dir, f"{experiment}.png", fig)
     table = C.evaluate(C.claims_for(claims, experiment), {experiment: sphere_metrics(run, setup)})
+    fig = sphere_fleet_figure(run, setup, f"{unlettered(setup.row['label'])} ({experiment})", keep, table)
+    save_into(figures_dir, f"{experiment}.png", fig)
     print(C.report(table))
     C.check(table)
     return fig
@@ -70,10 +82,12 @@ class FleetReport(C.ClaimsReport):
         if not self.is_selected(exp):
             print(f"{exp}: not selected in this run")
             return None
-        fig = fleet_figure(self.run(exp), self.setup(exp), f"{self.rows[exp]['label']} ({exp})", self.safety)
+        table = self.claims_table(exp)
+        fig = fleet_figure(self.run(exp), self.setup(exp), f"{unlettered(self.rows[exp]['label'])} ({exp})",
+                           self.safety, table)
         save_into(self.figures_dir, f"{exp}.png", fig)
-        if C.claims_for(self.claims, exp):
-            self.judge(self.claims_table(exp))
+        if len(table):
+            self.judge(table)
         return fig
 
     def fan_limits(self) -> pd.DataFrame:

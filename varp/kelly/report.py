@@ -14,12 +14,11 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 
-from ..claims import ClaimsReport, claims_for, evaluate, references, support_table
-from ..figures import OVERRIDDEN_NOTE, caption_line, marks, parameter_text, radians_text, symbols
-from ..io import save_paper_figure
+from ..claims import CLAIM_TABLES, ClaimsReport, claims_for, evaluate, metrics_read, read_claims, references, support_table
+from ..figures import OVERRIDDEN_NOTE, caption_line, marks, parameter_text, radians_text, save_paper_figure, symbols
 from ..paths import DATA
 from ..tables import pick
-from .figures import kelly_figure
+from .figures import kelly_figure, obstacle_names
 from .compiled import trajectory
 from .metrics import metrics, plot_extent
 from .setups import KELLY_TABLE, kelly_rows, kelly_setup
@@ -90,12 +89,50 @@ class KellyReport(ClaimsReport):
         setup, run, m = self.setup(exp), self.run(exp), self.metrics(exp)
         row = self.rows[exp]
         title = self.overridden_title(f"{row['figure']} ({exp}): {symbols(row['label'])}")
+        table = self.claims_table(exp)
+        others, sources = self.other_claims(exp)
+        base = base_of(exp, self.rows)
+        referrers = sorted({c["experiment"] for c in self.claims if c["reference"] == exp and c["experiment"] != exp})
         fig = kelly_figure(run, setup, title, plot_extent(setup, run), m["arrival_time"],
-                           caption_parameters(setup.row))     # the run's values, overridden or not
+                           caption_parameters(setup.row)          # the run's values, overridden or not
+                           + ("; the claims of " + ", ".join(referrers) + " compare with this run" if referrers else ""),
+                           pd.concat([table, others], ignore_index=True) if len(others) else table,
+                           base=None if base is None else (self.run(base), self.setup(base),
+                                                           f"{self.rows[base]['figure']}, for comparison"),
+                           names=obstacle_names(setup, None if base is None else self.setup(base)),
+                           read=metrics_read(self.claims, list(self.rows))[exp], source=" and ".join(sources),
+                           settings=self.settings)
         if self.figures_dir is not None:
             save_paper_figure(fig, self.figures_dir, exp)
-        self.judge(self.claims_table(exp))
+        self.judge(table)
         return fig
+
+    def other_claims(self, exp: str) -> tuple:
+        """The claims about `exp` in the other claims tables of the Kelly model (Fig 8's corridor and
+        doorway are judged in notebook 06, data/corridor_claims.csv), judged on this run for its
+        figure, and the tables the figure's verdicts come from."""
+        sources = [f"data/{KELLY_CLAIMS.name}"]
+        tables = []
+        for name, (model, _) in CLAIM_TABLES.items():
+            path = DATA / f"{name}_claims.csv"
+            if model != "kelly" or path == KELLY_CLAIMS:
+                continue
+            mine = claims_for(read_claims(path, "kelly"), exp)
+            if mine:
+                tables.append(evaluate(mine, {e: self.metrics(e) for e in {exp} | references(mine)}))
+                sources.append(f"data/{path.name}")
+        return (pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()), sources
+
+
+def base_of(exp: str, rows: dict):
+    """The figure a variant varies (`fig03_alpha05` -> `fig03`), None for a paper figure.
+
+    >>> from varp.kelly.setups import kelly_rows
+    >>> base_of("fig10_nowall", kelly_rows()), base_of("fig10", kelly_rows())
+    ('fig10', None)
+    """
+    stem, _, variant = exp.partition("_")
+    return stem if variant and stem in rows else None
 
 
 def caption_parameters(row: dict) -> str:

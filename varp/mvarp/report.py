@@ -12,9 +12,9 @@ import pandas as pd
 
 from .. import claims as C
 from ..figures import OVERRIDDEN_NOTE, caption_line, marks
-from ..io import save_paper_figure
+from ..figures import save_paper_figure
 from ..paths import DATA
-from .figures import sphere_figure
+from .figures import potential_extremes, sphere_figure
 from .metrics import metrics
 from .setups import SPHERE_TABLE, figure_of, sphere_rows, sphere_setup
 
@@ -89,12 +89,57 @@ class SphereReport(C.ClaimsReport):
         number, _, variant = figure[3:].partition("_")
         name = f"Figure {number}" + (f" (variant: {variant})" if variant else "")
         title = self.overridden_title(f"{name} (S²-VARP): {scene(rows)}")
-        fig = sphere_figure([(self.run(p), self.setup(p), self._panel_title(p)) for p in panels],
-                            title, self.settings["arrival_radius"])
+        table = pd.concat([self.claims_table(p) for p in panels], ignore_index=True)
+        # a claim comparing with another figure's panel (Fig 18 with Fig 17): that panel is drawn beside
+        compared = [p for p in dict.fromkeys(x for q in panels for x in sorted(C.references(C.claims_for(self.claims, q))))
+                    if figure_of(p) != figure]
+        shown = panels + compared
+        shared = shared_names([self.setup(p).row for p in shown])
+        group = next((g for g in SCALE_GROUPS if figure in g), (figure,))
+        extremes = potential_extremes([self.setup(p) for p in self.rows if figure_of(p) in group])
+        own = f"Fig {figure[3:]}: " if compared else ""
+        fig = sphere_figure([(self.run(p), self.setup(p), own + panel_title(p, self.setup(p).row, shared))
+                             for p in panels],
+                            title, self.settings["arrival_radius"], table,
+                            caption_line(rows[0], shared) + marks_note(rows), extremes,
+                            [(self.run(p), self.setup(p), f"Fig {figure_of(p)[3:]}: " +
+                              panel_title(p, self.setup(p).row, shared)) for p in compared],
+                            self.settings["capture_radius"])
         if self.figures_dir is not None:
             save_paper_figure(fig, self.figures_dir, figure)
-        self.judge(pd.concat([self.claims_table(p) for p in panels], ignore_index=True))
+        self.judge(table)
         return fig
+
+
+#: Figures that share one colour scale, so a reader can compare their pits and spikes (Figs 17-19:
+#: one target, with one obstacle, a stronger one, two).
+SCALE_GROUPS = (("fig17", "fig17_core", "fig18", "fig19"),)
+#: A panel's parameters, in the order its title or the caption line shows them.
+PANEL_NAMES = ("alpha", "Ca_T", "la_T", "Cr_T", "lr_T", "mu", "h", "steps", "Cr_O", "lr_O")
+
+
+def shared_names(rows) -> list:
+    """The parameters every panel of a figure has with the same value (the caption line shows them
+    once; the panel titles keep what differs). A run's override of mu or h shows either way.
+
+    >>> from varp.mvarp.setups import sphere_rows
+    >>> r = sphere_rows()
+    >>> shared_names([r["fig15a"], r["fig15b"]])
+    ['Ca_T', 'la_T', 'Cr_T', 'lr_T', 'steps']
+    """
+    out = []
+    for n in PANEL_NAMES:
+        if n in ("mu", "h") and not any(n in r.get("overridden", ()) for r in rows):
+            continue
+        if n in ("Cr_O", "lr_O") and not all(r["obstacle_lat"] for r in rows):
+            continue
+        if len({str(r[n]) for r in rows}) == 1 and len({marks(r, n) for r in rows}) == 1:
+            out.append(n)
+    return out
+
+
+def marks_note(rows) -> str:
+    return (" " + OVERRIDDEN_NOTE) if any(r.get("overridden") for r in rows) else ""
 
 
 NUMBERS = {1: "one", 2: "two", 3: "three", 4: "four", 5: "five"}
@@ -114,9 +159,10 @@ def scene(rows) -> str:
     return f"potential wall (or 'barrier') of {NUMBERS.get(n, n)} obstacles"
 
 
-def panel_title(panel: str, row: dict) -> str:
+def panel_title(panel: str, row: dict, shared=()) -> str:
     """A panel's parameters in the paper's symbols, the values we chose marked † (Fig 18 and 19
-    share theirs, and differ by the number of obstacles, which the title says).
+    share theirs, and differ by the number of obstacles, which the title says); `shared` names the
+    parameters the figure's caption line shows once instead.
 
     >>> from varp.mvarp.setups import sphere_rows
     >>> panel_title("fig17_core", sphere_rows()["fig17_core"]).startswith("$\\\\alpha$")
@@ -124,16 +170,22 @@ def panel_title(panel: str, row: dict) -> str:
     >>> print(panel_title("fig20b", sphere_rows()["fig20b"]))
     (b) $\\alpha$ = 2, $C_a^T$ = 5, $\\ell_a^T$ = 0.2†, $C_r^T$ = 0.5†, $\\ell_r^T$ = 0.2†, 3000 steps†
     $C_r^O$ = 2, $\\ell_r^O$ = 0.07, three obstacles†
+    >>> print(panel_title("fig20b", sphere_rows()["fig20b"], ["Ca_T", "la_T", "Cr_T", "lr_T", "steps", "Cr_O", "lr_O"]))
+    (b) $\\alpha$ = 2, three obstacles†
     """
     head = f"({panel[-1]}) " if figure_of(panel) != panel else ""    # fig20b, not fig17_core
     overridden = row.get("overridden", ())
-    shown = ["alpha", "Ca_T", "la_T", "Cr_T", "lr_T"] + [n for n in ("mu", "h") if n in overridden]
-    text = head + caption_line(row, shown)
-    text += f", {row['steps']} steps" + marks(row, "steps")
+    shown = [n for n in ("alpha", "Ca_T", "la_T", "Cr_T", "lr_T") if n not in shared]
+    shown += [n for n in ("mu", "h") if n in overridden and n not in shared]
+    parts = [caption_line(row, shown)] if shown else []
+    if "steps" not in shared:
+        parts.append(f"{row['steps']} steps" + marks(row, "steps"))
+    text = head + ", ".join(parts)
     n = len(row["obstacle_lat"])
     if n:
-        text += "\n" + caption_line(row, ["Cr_O", "lr_O"]) + f", {NUMBERS.get(n, n)} obstacle"
-        text += ("s" if n > 1 else "") + marks(row, "obstacle_lat", "obstacle_lon")
+        obstacles = [caption_line(row, [c for c in ("Cr_O", "lr_O") if c not in shared])] if not {"Cr_O", "lr_O"} <= set(shared) else []
+        obstacles.append(f"{NUMBERS.get(n, n)} obstacle" + ("s" if n > 1 else "") + marks(row, "obstacle_lat", "obstacle_lon"))
+        text += ("\n" if len(obstacles) > 1 else ", ") * bool(parts) + ", ".join(obstacles)
     if overridden:
         text += " " + OVERRIDDEN_NOTE
-    return text
+    return text.strip()

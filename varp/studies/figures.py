@@ -12,15 +12,18 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Circle
 from matplotlib.ticker import NullFormatter
 
-from ..figures import styled, symbols
+from ..figures import OKABE_ITO, PAGE_HEIGHT, PAGE_WIDTH, VERDICT_COLOUR, styled, symbols, titled, wrap
 from ..kelly import compiled as kelly_compiled
 
 #: The colour of each outcome of a map.
-COLOURS = {"reached": "#66bb6a", "trapped": "#ffa726", "collided": "#263238",
-           "reaches": "#66bb6a", "orbits": "#42a5f5", "wanders": "#ffa726"}
+#: The colour of each outcome of a map: Okabe and Ito's colour-blind-safe palette, with a lightness that
+#: differs between neighbours too (reached light green, trapped orange, collided near black).
+COLOURS = {"reached": "#8fd1b4", "trapped": OKABE_ITO["orange"], "collided": "#263238",
+           "reaches": "#8fd1b4", "orbits": OKABE_ITO["blue"], "wanders": OKABE_ITO["orange"]}
 _STYLES = {"euler": ("o-", "forward Euler"), "rk4": ("s--", "RK4"), "heun": ("s--", "geodesic Heun")}
 
 
@@ -30,16 +33,19 @@ def percent(x: float) -> str:
 
 
 @styled
-def convergence(kelly_conv, sphere_conv, order, sphere_info: dict, error_floor: float) -> Figure:
+def convergence(kelly_conv, sphere_conv, order, sphere_info: dict, error_floor: float, claims=None) -> Figure:
     """Global error against h (log-log): the Kelly robot (left) and S^2 (right).
 
     `kelly_conv`, `sphere_conv` are tables of `varp.studies.integrators.kelly_convergence` and
     `sphere_convergence` (concatenated over experiments), `order` their `orders`, `sphere_info`
     {panel: info} the S^2 runs' second return values (with the compiled Euler check at tiny h).
-    Errors at or below `error_floor` are the references' own and are not drawn.
+    Errors at or below `error_floor` are the references' own and are not drawn. `claims` (notebook 05's
+    claims table on the scheme) puts each claim's verdict under the title.
     """
-    fig = Figure(figsize=(11, 6.0), layout="constrained")
-    axes = fig.subplots(1, 2)
+    fig = Figure(figsize=(PAGE_WIDTH, 5.6), layout="constrained")
+    body = titled(fig, "Forward Euler's global error (the paper's h = 0.01 dotted)", claims,
+                  "data/numerics_claims.csv", body_height=5.6)
+    axes = body.subplots(1, 2)
     for ax, conv, model, unit in ((axes[0], kelly_conv, "kelly", "m"), (axes[1], sphere_conv, "sphere", "rad")):
         for k, ((exp, method), g) in enumerate(conv.groupby(["experiment", "method"], sort=False)):
             p = order[(order.experiment == exp) & (order.method == method)]["order"].iloc[0]
@@ -55,16 +61,22 @@ def convergence(kelly_conv, sphere_conv, order, sphere_info: dict, error_floor: 
         ax.axvline(0.01, color="0.6", lw=0.8, ls=":")
         ticks = sorted(set(conv["h"]) | (set(h for i in sphere_info.values() for h in i["euler_check"])
                                          if model == "sphere" else set()))
-        ax.set_xticks(ticks, [f"{h:g}" for h in ticks], rotation=45, fontsize=8)
+        ax.set_xticks(ticks, [f"{h:g}" for h in ticks], rotation=60)
         ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel("step h")
         ax.set_ylabel(f"global error at $t_f$ ({unit})")
         ax.grid(True, which="major", alpha=0.3)
         # below the axes: inside, the legend covered the small-h errors
-        ax.legend(fontsize=7.5, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False)
-    axes[0].set_title("Kelly robot: eqs 29-32 and RK4 against solve_ivp (DOP853)", fontsize=10)
-    axes[1].set_title("S²: eq 52 and geodesic Heun against Heun at h = 1e-5", fontsize=10)
-    fig.suptitle("Forward Euler's global error (the paper's h = 0.01 dotted)")
+    axes[0].set_title("Kelly robot: eqs 29-32 and RK4\nagainst solve_ivp (DOP853)")
+    axes[1].set_title("S²: eq 52 and geodesic Heun\nagainst Heun at h = 1e-5")
+    # one legend under both panels: the Kelly runs' entries in the left column, the S^2 runs' in the right
+    entries = [ax.get_legend_handles_labels() for ax in axes]
+    rows = max(len(e[1]) for e in entries)
+    handles, labels = [], []
+    for h, lab in entries:
+        handles += list(h) + [Line2D([], [], alpha=0.0)] * (rows - len(h))
+        labels += list(lab) + [""] * (rows - len(lab))
+    body.legend(handles, labels, loc="outside lower center", ncols=2, frameon=False)
     return fig
 
 
@@ -73,7 +85,7 @@ def loop_radius(loops, panels, kelly_experiments, loop_h) -> Figure:
     """Loop radius round the target against h: S^2 panels (left, eq 52 and Heun) and Kelly
     experiments (right, forward Euler and RK4). `loops` has columns model, experiment, method, h,
     'orbit radius'."""
-    fig = Figure(figsize=(11, 4.2), layout="constrained")
+    fig = Figure(figsize=(PAGE_WIDTH, 4.0), layout="constrained")
     axes = fig.subplots(1, 2)
     for ax, model, exps, unit, names in ((axes[0], "sphere", panels, "rad", {"euler": "eq 52", "heun": "Heun"}),
                                          (axes[1], "kelly", kelly_experiments, "m",
@@ -89,9 +101,9 @@ def loop_radius(loops, panels, kelly_experiments, loop_h) -> Figure:
         ax.set_ylabel(f"loop radius round the target ({unit})")
         ax.set_ylim(bottom=0)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7.5, ncol=2)
-    axes[0].set_title("S²: median distance to the target after capture", fontsize=10)
-    axes[1].set_title("Kelly robot: mean distance over the last 50 s", fontsize=10)
+        ax.legend(ncol=2, fontsize=7)
+    axes[0].set_title("S²: median distance to the target\nafter capture")
+    axes[1].set_title("Kelly robot: mean distance\nover the last 50 s")
     fig.suptitle("Loop radius against the step size (the paper's h = 0.01 dotted)")
     return fig
 
@@ -104,7 +116,7 @@ def _outcome_image(ax, m, extent, **kwargs) -> None:
     counts = m.counts().set_index("outcome")["share"]
     for c in m.categories:
         if counts[c] > 0:      # a class no cell has would be a legend entry nobody can find
-            ax.plot([], [], "s", color=COLOURS[c], ms=9, label=f"{c} ({percent(counts[c])})")
+            ax.plot([], [], "s", color=COLOURS[c], ms=7, label=f"{c} ({percent(counts[c])})")
 
 
 def _interpolated(m) -> str:
@@ -115,38 +127,39 @@ def _interpolated(m) -> str:
 
 
 @styled
-def basin(m, title: str) -> Figure:
+def basin(m, title: str, claims=None) -> Figure:
     """Outcome and arrival-time maps of a Kelly basin (`varp.studies.maps.OutcomeMap`), with the
-    obstacles, the target and the figure's own run."""
+    obstacles, the target and the figure's own run; `claims` (its rows of data/corridor_claims.csv,
+    judged) puts each claim's verdict under the title."""
     setup, row = m.setup, m.row
     extent = (row["x_min"], row["x_max"], row["y_min"], row["y_max"])
     run = kelly_compiled.trajectory(setup)
-    fig = Figure(figsize=(12, 5.4), layout="constrained")
-    axes = fig.subplots(1, 2)
+    fig = Figure(figsize=(PAGE_WIDTH, 4.2), layout="constrained")
+    body = titled(fig, f"{symbols(title)}: {m.shape[0]} × {m.shape[1]} starts, $t_f$ = {setup.t_final:g} s",
+                  claims, "data/corridor_claims.csv", body_height=4.0)
+    axes = body.subplots(1, 2)
     _outcome_image(axes[0], m, extent)
     arrival = m.table["arrival_time"].to_numpy().reshape(m.shape)
     im = axes[1].imshow(np.ma.masked_invalid(arrival), origin="lower", extent=extent, cmap="viridis",
                         interpolation="nearest")
     axes[1].set_facecolor("0.85")
-    fig.colorbar(im, ax=axes[1], label="arrival time (s); grey: never arrives")
+    body.colorbar(im, ax=axes[1], label="arrival time (s); grey: never arrives", shrink=0.8)
     for ax in axes:
         for o in setup.obstacles:
             ax.add_patch(Circle(o.position, o.lr, fill=False, ec="white", lw=1.0, ls="--"))
             # the collision disc's outline only: the collided cells inside it stay visible
             ax.add_patch(Circle(o.position, row["collision_radius"], fill=False, ec="white", lw=0.8))
         ax.plot(run["x"], run["y"], "-", color="#d32f2f", lw=0.6, alpha=0.8)
-        ax.plot(*setup.target.position, "*", color="#1565c0", ms=16, mec="white", label="target")
-        ax.plot(*setup.start, "^", color="#d32f2f", ms=10, mec="white", label="the figure's start")
+        ax.plot(*setup.target.position, "*", color=OKABE_ITO["blue"], ms=12, mec="white", label="target")
+        ax.plot(*setup.start, "^", color="#d32f2f", ms=8, mec="white", label="the figure's start")
         ax.set_xlim(extent[:2])
         ax.set_ylim(extent[2:])
         ax.set_aspect("equal")
         ax.set_xlabel("start x (m)")
         ax.set_ylabel("start y (m)")
-    axes[0].legend(loc="upper left", fontsize=8, framealpha=0.9)
-    axes[0].set_title("outcome from each start (dashed: the obstacles' $\\ell_r^O$; "
-                      "solid: collision radius)", fontsize=10)
-    axes[1].set_title("arrival time" + _interpolated(m), fontsize=10)
-    fig.suptitle(f"{symbols(title)}: {m.shape[0]} × {m.shape[1]} starts, $t_f$ = {setup.t_final:g} s")
+    body.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=5, frameon=False)
+    axes[0].set_title("outcome from each start\n(dashed: the obstacles' $\\ell_r^O$; solid: collision radius)")
+    axes[1].set_title("arrival time" + ("\n" + _interpolated(m).strip() if _interpolated(m) else ""))
     return fig
 
 
@@ -156,7 +169,7 @@ def regimes(m, other, other_name, panels, rows: dict) -> Figure:
     map under another scheme) is given, its boundaries; and the median distance to the target."""
     row = m.row
     extent = (row["x_min"], row["x_max"], row["y_min"], row["y_max"])
-    fig = Figure(figsize=(12, 5), layout="constrained")
+    fig = Figure(figsize=(PAGE_WIDTH, 3.9), layout="constrained")
     axes = fig.subplots(1, 2)
     _outcome_image(axes[0], m, extent, aspect="auto")
     if other is not None:
@@ -167,67 +180,83 @@ def regimes(m, other, other_name, panels, rows: dict) -> Figure:
     med = m.table["median_distance_second_half"].to_numpy().reshape(m.shape)
     im = axes[1].imshow(med, origin="lower", extent=extent, cmap="magma", aspect="auto",
                         interpolation="nearest")
-    fig.colorbar(im, ax=axes[1], label="median distance to the target, second half (rad)")
+    fig.colorbar(im, ax=axes[1], label="median distance to the target,\nsecond half (rad)")
     for ax in axes:
         for p in panels:
             a, c = rows[p]["alpha"], rows[p]["Ca_T"]
-            ax.plot(a, c, "o", color="white", mec="black", ms=7)
-            ax.annotate(p[3:], (a, c), xytext=(5, 4), textcoords="offset points", fontsize=9,
+            ax.plot(a, c, "o", color="white", mec="black", ms=5)
+            ax.annotate(p[3:], (a, c), xytext=(4, 3), textcoords="offset points", fontsize=7,
                         color="black" if ax is axes[0] else "white")
         ax.set_xlabel("self-propulsion $\\alpha$")
         ax.set_ylabel("target's attraction $C_a^T$")
-    axes[0].legend(loc="upper left", fontsize=8, framealpha=0.9)
-    axes[0].set_title("regime after 5000 steps of eq 52 (h = 0.01)", fontsize=10)
-    axes[1].set_title("how far from the target it ends up" + _interpolated(m), fontsize=10)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=4, frameon=False)
+    axes[0].set_title("regime after 5000 steps of eq 52 (h = 0.01)")
+    axes[1].set_title("how far from the target it ends up" + ("\n" + _interpolated(m).strip() if _interpolated(m) else ""))
     fig.suptitle(f"S²-VARP, Figures 15-16: {m.shape[0]} × {m.shape[1]} values of ($\\alpha$, $C_a^T$)")
     return fig
 
 
-_VERDICT_COLOURS = {"holds": "#2e7d32", "fails": "#c62828", "inconclusive": "#757575"}
+#: A verdict's marker, beside its colour (`varp.figures.VERDICT_COLOUR`): the shape tells it without colour.
+VERDICT_MARKERS = {"holds": "o", "fails": "X", "inconclusive": "D"}
+ROW_PITCH = 0.118          # in: one line of a 7 pt label
+MODEL_NAMES = {"kelly": "Kelly robot, Figs 2-14", "sphere": "S², Figs 15-20"}
+
+
+def _claim_label(experiment, claim, cls, width=4.4) -> list:
+    """A claim's label in the paper's symbols, wrapped (never cut) to `width` inches at 7 pt; a label
+    of two lines is split at the space nearest its middle, so neither half is an orphan word."""
+    text = symbols(f"{experiment}: {claim}" + (" [by construction]" if cls == "construction" else ""))
+    lines = wrap(text, 7.0, width=width, indent="  ")
+    if len(lines) == 2:
+        spaces = [k for k, ch in enumerate(text) if ch == " " and text[:k].count("$") % 2 == 0]
+        k = min(spaces, key=lambda k: abs(k - len(text) / 2))
+        lines = [text[:k], "  " + text[k + 1:]]
+    return lines
 
 
 @styled
 def support(table, title: str) -> Figure:
-    """Every claim's support: the share of draws in which it holds, with its Wilson 95 % interval, one
-    row per claim, coloured by the verdict at our geometry (`varp.studies.support.support` tables,
-    concatenated over models). A table with both priors shows the narrow one (filled) above the broad
-    one (open) on each row. The dashed line at 1/2 separates typical verdicts from lucky ones."""
+    """Every claim's support for one model: the share of draws in which it holds, with its Wilson 95 %
+    interval, one row per claim (its label wrapped, never cut), coloured and shaped by the verdict at our
+    geometry (`varp.studies.support.support` rows of one model). A table with both priors shows the
+    narrow one (filled) above the broad one (open) on each row. The dashed line at 1/2 separates
+    typical verdicts from lucky ones."""
     models = list(dict.fromkeys(table["model"]))
+    if len(models) != 1:
+        raise ValueError(f"support draws one model a figure, got {models}: split the table by 'model'")
     priors = list(dict.fromkeys(table["prior"])) if "prior" in table else [None]
-    first = table if priors == [None] else table[table["prior"] == priors[0]]
-    heights = [max(3.0, 0.17 * (first["model"] == m).sum() + 1.2) for m in models]
-    fig = Figure(figsize=(11, sum(heights)), layout="constrained")
-    axes = fig.subplots(len(models), 1, gridspec_kw={"height_ratios": heights}, squeeze=False)[:, 0]
-    shift = {p: (0.18 - 0.36 * i if len(priors) > 1 else 0.0) for i, p in enumerate(priors)}
-    for ax, model in zip(axes, models):
-        for prior in priors:
-            t = table[(table["model"] == model) & ((table["prior"] == prior) if prior else True)].reset_index(drop=True)
-            y = np.arange(len(t))[::-1] + shift[prior]
-            for verdict, colour in _VERDICT_COLOURS.items():
-                sel = (t["verdict"] == verdict).to_numpy()
-                if not sel.any():
-                    continue
-                f = t["holds_fraction"].to_numpy()[sel]
-                err = np.vstack([f - t["ci_low"].to_numpy()[sel], t["ci_high"].to_numpy()[sel] - f])
-                filled = prior in (None, priors[0])
-                ax.errorbar(f, y[sel], xerr=err, fmt="o", ms=4, color=colour, capsize=2, lw=1,
-                            mfc=colour if filled else "white",
-                            label=f"{verdict} at our geometry" + (f", {prior} prior" if prior else ""))
-        t = first[first["model"] == model].reset_index(drop=True)
-        y = np.arange(len(t))[::-1]
-        ax.axvline(0.5, color="k", ls="--", lw=0.8)
-        labels = [f"{e}: {c[:55]}" + (" [by construction]" if k == "construction" else "")
-                  for e, c, k in zip(t["experiment"], t["claim"], t["cls"])]
-        ax.set_yticks(y, labels, fontsize=7)
-        ax.set_ylim(-0.7, len(t) - 0.3)
-        ax.set_xlim(-0.02, 1.02)
-        ax.set_xlabel(f"share of {int(t['draws'].iloc[0])} draws in which the claim holds (95 % Wilson interval)")
-        ax.set_title(f"{'Kelly robot, Figs 2-14' if model == 'kelly' else 'S², Figs 15-20'}", fontsize=10)
-        ax.grid(axis="x", alpha=0.3)
-    legend = {}
-    for ax in axes:
-        legend.update(zip(*reversed(ax.get_legend_handles_labels())))
-    fig.legend(list(legend.values()), list(legend), loc="outside lower center", ncols=3, fontsize=9)
+    first = (table if priors == [None] else table[table["prior"] == priors[0]]).reset_index(drop=True)
+    labels = [_claim_label(e, c, k) for e, c, k in zip(first["experiment"], first["claim"], first["cls"])]
+    lines = np.array([len(lab) for lab in labels])
+    # each row's centre, top down, a row as tall as its label
+    y = -(np.cumsum(lines) - lines / 2.0)
+    pitch = ROW_PITCH
+    fig = Figure(figsize=(PAGE_WIDTH, min(PAGE_HEIGHT, pitch * lines.sum() + 1.25)), layout="constrained")
+    ax = fig.subplots()
+    shift = {p: (0.25 - 0.5 * i if len(priors) > 1 else 0.0) for i, p in enumerate(priors)}
+    for prior in priors:
+        t = table[(table["prior"] == prior) if prior else np.ones(len(table), bool)].reset_index(drop=True)
+        yy = y + shift[prior]
+        for verdict, colour in VERDICT_COLOUR.items():
+            sel = (t["verdict"] == verdict).to_numpy()
+            if not sel.any():
+                continue
+            f = t["holds_fraction"].to_numpy()[sel]
+            err = np.vstack([f - t["ci_low"].to_numpy()[sel], t["ci_high"].to_numpy()[sel] - f])
+            filled = prior in (None, priors[0])
+            ax.errorbar(f, yy[sel], xerr=err, fmt=VERDICT_MARKERS[verdict], ms=3.5, color=colour, capsize=1.5,
+                        lw=0.8, mfc=colour if filled else "white",
+                        label=f"{verdict} at our geometry" + (f", {prior} prior" if prior else ""))
+    ax.axvline(0.5, color="k", ls="--", lw=0.8)
+    ax.set_yticks(y, ["\n".join(lab) for lab in labels], fontsize=7)
+    ax.set_ylim(-lines.sum() - 0.3, 0.3)
+    ax.set_xlim(-0.02, 1.02)
+    ax.set_xlabel(f"share of {int(first['draws'].iloc[0])} draws in which the claim holds\n(95 % Wilson interval)")
+    ax.grid(axis="x", alpha=0.3)
+    ax.set_title(MODEL_NAMES.get(models[0], models[0]), loc="left")
+    handles, names = ax.get_legend_handles_labels()
+    legend = dict(zip(names, handles))
+    fig.legend(list(legend.values()), list(legend), loc="outside lower center", ncols=2)
     fig.suptitle(title)
     return fig
 
@@ -236,24 +265,27 @@ def support(table, title: str) -> Figure:
 def drivers(table, title: str, n: int = 10) -> Figure:
     """The n strongest drivers (`varp.studies.support.drivers` rows): for each claim, the holds
     fraction in the lowest and the highest third of the draws of its main driver, joined by a line,
-    labelled with the driver and where the claim flips."""
+    labelled with the driver and where the claim flips (the cut that best splits holds from fails,
+    with the share that holds on either side: another statistic than the thirds the markers show)."""
     t = table[table["driver"] != "-"].sort_values(["effect", "model", "experiment"], ascending=[False, True, True],
                                                   kind="stable").head(n).reset_index(drop=True)
-    fig = Figure(figsize=(11, 0.42 * max(len(t), 1) + 1.6), layout="constrained")
+    labels = ["\n".join(wrap(f"{r.experiment}: {r.claim}", 7.0, width=3.6, indent="  ")
+                        + [f"{r.driver}: flips at {r.cut:g} (holds in {r.below:.2f} of draws below, {r.above:.2f} above)"])
+              for r in t.itertuples()]
+    fig = Figure(figsize=(PAGE_WIDTH, min(PAGE_HEIGHT, 0.36 * max(len(t), 1) + 1.4)), layout="constrained")
     ax = fig.subplots()
     y = np.arange(len(t))[::-1]
     for yi, r in zip(y, t.itertuples()):
         ax.plot([r.low_third, r.high_third], [yi, yi], color="0.6", lw=1.5, zorder=1)
-    ax.scatter(t["low_third"], y, marker="<", s=40, color="#1565c0", zorder=2, label="lowest third of the driver's draws")
-    ax.scatter(t["high_third"], y, marker=">", s=40, color="#e65100", zorder=2, label="highest third")
-    labels = [f"{r.experiment}: {r.claim[:48]}\n{r.driver}: holds in {r.below:.2f} below {r.cut:g}, {r.above:.2f} above"
-              for r in t.itertuples()]
+    ax.scatter(t["low_third"], y, marker="<", s=30, color=OKABE_ITO["blue"], zorder=2,
+               label="lowest third of the driver's draws")
+    ax.scatter(t["high_third"], y, marker=">", s=30, color=OKABE_ITO["orange"], zorder=2, label="highest third")
     ax.set_yticks(y, labels, fontsize=7)
     ax.set_xlim(-0.02, 1.02)
     ax.set_ylim(-0.7, len(t) - 0.3)
     ax.axvline(0.5, color="k", ls="--", lw=0.8)
     ax.set_xlabel("share of draws in which the claim holds")
     ax.grid(axis="x", alpha=0.3)
-    fig.legend(loc="outside lower center", ncols=2, fontsize=9)
+    fig.legend(loc="outside lower center", ncols=2)
     fig.suptitle(title)
     return fig

@@ -14,10 +14,14 @@ from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
-from ..figures import styled
-from .metrics import radius_of_gyration
+from ..figures import OKABE_ITO, PAGE_WIDTH, styled, titled
+from .metrics import radius_of_gyration, summarise
 from .model import SwarmRun, angular_momentum, polarisation
+
+
+SOURCE = "data/swarm_claims.csv"
 
 
 def _frame_indices(run, times):
@@ -27,51 +31,62 @@ def _frame_indices(run, times):
 
 
 @styled
-def snapshots(run, times=None, *, window=None, arrow_length=None, title=None) -> Figure:
+def snapshots(run, times=None, *, window=None, arrow_length=None, title=None, limits=None, claims=None) -> Figure:
     """Positions and velocity arrows at the frames nearest `times` (default: four, evenly spread).
 
     Each panel is centred on the swarm's median position (a flock travels far) and spans `window`
-    (default: 2.5 radii of gyration of the last frame, at least 2). Arrows show v_i scaled so that
-    the cruising speed alpha/beta is `arrow_length` in axis units (default: 0.15 window).
+    (default: the larger of 2.5 radii of gyration of the last frame and the first frame's own extent,
+    at least 2, so the start box is not clipped). Arrows show v_i scaled so that the cruising speed
+    alpha/beta is `arrow_length` in axis units (default: 0.15 window). With `limits`
+    (`varp.swarm.setups.regime_limits`) the title ends with the regime the run ends in
+    (`varp.swarm.metrics.classify`), and the arrows take that regime's colour. With `claims` (a claims
+    table) a header gives each claim's verdict under the title.
     """
     idx = _frame_indices(run, times)
     cruise = run.params["alpha"] / run.params["beta"]
     if window is None:
-        window = max(2.0, 2.5 * float(radius_of_gyration(run.x[-1])))
+        first = run.x[idx[0]] - np.median(run.x[idx[0]], axis=0)
+        window = max(2.0, 2.5 * float(radius_of_gyration(run.x[-1])), 1.08 * float(np.abs(first).max()))
     if arrow_length is None:
         arrow_length = 0.15 * window
-    fig = Figure(figsize=(3.0 * len(idx), 3.2), layout="constrained")
-    axes = fig.subplots(1, len(idx), squeeze=False)[0]
+    regime = summarise(run, limits)["regime"] if limits is not None else None
+    colour = REGIME_COLOUR.get(regime, OKABE_ITO["blue"])
+    fig = Figure(figsize=(PAGE_WIDTH, 2.35), layout="constrained")
+    full = (title or "") + (f" — ends as a {regime} (by the regime rule)" if regime else "")
+    body = titled(fig, full, claims, SOURCE, body_height=2.3)
+    axes = body.subplots(1, len(idx), squeeze=False)[0]
     for ax, k in zip(axes, idx):
         x, v = run.x[k], run.v[k]
         centre = np.median(x, axis=0)  # robust to a few stragglers left behind by a flock
         r = x - centre
         ax.quiver(r[:, 0], r[:, 1], v[:, 0], v[:, 1], angles="xy", scale_units="xy",
-                  scale=cruise / arrow_length, width=0.004, color="tab:blue")
-        ax.plot(r[:, 0], r[:, 1], ".", ms=2.5, color="k")
+                  scale=cruise / arrow_length, width=0.005, color=colour)
+        ax.plot(r[:, 0], r[:, 1], ".", ms=2.0, color="k")
         ax.set_xlim(-window, window)
         ax.set_ylim(-window, window)
         ax.set_aspect("equal")
         P = float(polarisation(v))
         M = float(angular_momentum(x, v))
-        ax.set_title(f"t = {run.t[k]:.0f}   P = {P:.2f}   M = {M:.2f}", fontsize=9)
+        ax.set_title(f"t = {run.t[k]:.0f}\nP = {P:.2f}, M = {M:.2f}")
         ax.set_xlabel("x - centre")
     axes[0].set_ylabel("y - centre")
-    if title:
-        fig.suptitle(title)
     return fig
 
 
 @styled
-def order_parameters(runs, *, title=None) -> Figure:
-    """P(t) and M(t): `runs` is a SwarmRun or a {label: SwarmRun} dict."""
+def order_parameters(runs, *, title=None, claims=None) -> Figure:
+    """P(t) and M(t): `runs` is a SwarmRun or a {label: SwarmRun} dict; a label that names a regime
+    gets that regime's colour (the same in every figure of the swarm)."""
     if isinstance(runs, SwarmRun):
         runs = {None: runs}
-    fig = Figure(figsize=(8.0, 3.0), layout="constrained")
-    ax_p, ax_m = fig.subplots(1, 2, sharey=True)
-    for label, run in runs.items():
-        ax_p.plot(run.t, run.polarisation(), label=label)
-        ax_m.plot(run.t, run.angular_momentum(), label=label)
+    fig = Figure(figsize=(PAGE_WIDTH, 2.6), layout="constrained")
+    body = titled(fig, title, claims, SOURCE, body_height=2.5)
+    ax_p, ax_m = body.subplots(1, 2, sharey=True)
+    for k, (label, run) in enumerate(runs.items()):
+        colour = REGIME_COLOUR.get(label, f"C{k}")
+        style = ("-", "--", ":", "-.")[k % 4]
+        ax_p.plot(run.t, run.polarisation(), ls=style, color=colour, label=label)
+        ax_m.plot(run.t, run.angular_momentum(), ls=style, color=colour, label=label)
     ax_p.set_ylabel("polarisation P")
     ax_m.set_ylabel("angular momentum M")
     for ax in (ax_p, ax_m):
@@ -79,15 +94,13 @@ def order_parameters(runs, *, title=None) -> Figure:
         ax.set_ylim(-0.02, 1.02)
         ax.grid(alpha=0.3)
     if any(label is not None for label in runs):
-        ax_m.legend(fontsize=8)
-    if title:
-        fig.suptitle(title)
+        ax_m.legend()
     return fig
 
 
-#: The colour of each regime in the phase diagram.
-REGIME_COLOUR = {"collapse": "#7b3294", "clump": "#c2a5cf", "mill": "#d95f02", "flock": "#1b9e77",
-                 "dispersed": "#d9d9d9"}
+#: The colour of each regime, in every figure of the swarm (Okabe and Ito's colour-blind-safe palette).
+REGIME_COLOUR = {"collapse": OKABE_ITO["purple"], "clump": OKABE_ITO["sky"], "mill": OKABE_ITO["vermillion"],
+                 "flock": OKABE_ITO["green"], "dispersed": "#d9d9d9"}
 
 
 def _log_edges(centres):
@@ -96,7 +109,7 @@ def _log_edges(centres):
 
 
 @styled
-def phase_diagram(table, *, title=None) -> Figure:
+def phase_diagram(table, *, title=None, claims=None) -> Figure:
     """The (C, l) diagram of `varp.swarm.report.phase_diagram` on log-spaced continuous axes.
 
     Each cell is coloured by its majority regime; a dot marks the cells that were run (the others
@@ -111,8 +124,9 @@ def phase_diagram(table, *, title=None) -> Figure:
     grid = np.full((len(ls), len(Cs)), np.nan)
     for C, l, regime in zip(table["C"], table["l"], table["regime"]):
         grid[np.searchsorted(ls, l), np.searchsorted(Cs, C)] = code[regime]
-    fig = Figure(figsize=(8.4, 4.8), layout="constrained")
-    ax = fig.subplots()
+    fig = Figure(figsize=(PAGE_WIDTH, 4.6), layout="constrained")
+    body = titled(fig, title, claims, SOURCE, body_height=4.4)
+    ax = body.subplots()
     cmap = ListedColormap(list(REGIME_COLOUR.values()))
     ax.pcolormesh(_log_edges(Cs), _log_edges(ls), grid, cmap=cmap, vmin=-0.5, vmax=len(REGIME_COLOUR) - 0.5)
     run = table[table["computed"].astype(bool)]
@@ -132,9 +146,7 @@ def phase_diagram(table, *, title=None) -> Figure:
     handles += [Line2D([], [], color="k", ls="--", label=r"$C\,\ell^2 = 1$ (H-stable above-right)"),
                 Line2D([], [], color="k", marker="o", ls="", ms=3,
                        label=f"run ({int(run.shape[0])} of {len(table)} cells; size: majority share)")]
-    fig.legend(handles=handles, loc="outside right upper", fontsize=8, frameon=False)
-    if title:
-        ax.set_title(title, fontsize=10)
+    body.legend(handles=handles, loc="outside lower center", ncols=3, frameon=False)
     return fig
 
 
@@ -148,25 +160,26 @@ def _edges(centres):
 
 
 @styled
-def h_stability(scan, fits, *, title=None) -> Figure:
+def h_stability(scan, fits, *, title=None, claims=None) -> Figure:
     """R_g (of the bound part) and the mean nearest-neighbour distance against N, log-log, for the
     cells of `SwarmReport.h_stability`: every seed a dot, the medians joined, the fitted R_g ~ N^gamma
     (with its 95 % interval in the legend), and the sqrt(N) of growth at fixed density (dotted)."""
-    fig = Figure(figsize=(9.0, 4.6), layout="constrained")
-    ax_r, ax_n = fig.subplots(1, 2, sharex=True)
+    fig = Figure(figsize=(PAGE_WIDTH, 4.4), layout="constrained")
+    body = titled(fig, title, claims, SOURCE, body_height=4.2)
+    ax_r, ax_n = body.subplots(1, 2, sharex=True)
     N_all = np.sort(scan["N"].unique()).astype(float)
     for k, (cell, t) in enumerate(scan.groupby("cell", sort=False)):
-        colour = f"C{k}"
+        colour, marker = f"C{k}", "os^Dv"[k % 5]      # a marker beside the colour for each cell
         f = fits.loc[cell]
         med = t.groupby("N")[["Rg", "nn"]].median()
         label = f"$C$ = {t['C'].iloc[0]:g}, $\\ell$ = {t['l'].iloc[0]:g} ($C\\ell^2$ = {t['C_l2'].iloc[0]:.3g})"
-        ax_r.plot(t["N"], t["Rg"], ".", color=colour, alpha=0.5, ms=4)
-        ax_r.plot(med.index, med["Rg"], "-", color=colour, lw=1)
+        ax_r.plot(t["N"], t["Rg"], marker, color=colour, alpha=0.4, ms=3, mew=0)
+        ax_r.plot(med.index, med["Rg"], "-", marker=marker, color=colour, lw=1, ms=4)
         fit = np.exp(np.mean(np.log(t["Rg"]) - f["gamma"] * np.log(t["N"]))) * N_all ** f["gamma"]
         ax_r.plot(N_all, fit, "--", color=colour, lw=1,
                   label=f"{label}: $\\gamma$ = {f['gamma']:.2f} [{f['gamma_low']:.2f}, {f['gamma_high']:.2f}]")
-        ax_n.plot(t["N"], t["nn"], ".", color=colour, alpha=0.5, ms=4)
-        ax_n.plot(med.index, med["nn"], "-", color=colour, lw=1, label=label)
+        ax_n.plot(t["N"], t["nn"], marker, color=colour, alpha=0.4, ms=3, mew=0)
+        ax_n.plot(med.index, med["nn"], "-", marker=marker, color=colour, lw=1, ms=4, label=label)
     guide = scan["Rg"].median() * np.sqrt(N_all / np.median(N_all))
     ax_r.plot(N_all, guide, "k:", label=r"$\propto\sqrt{N}$ (fixed density)")
     for ax in (ax_r, ax_n):
@@ -179,20 +192,18 @@ def h_stability(scan, fits, *, title=None) -> Figure:
     ax_r.set_ylabel(r"radius of gyration $R_g$ (bound part)")
     ax_n.set_ylabel("mean nearest-neighbour distance")
     # under the panels, in two columns: inside, it covered the largest swarms' sizes
-    fig.legend(*ax_r.get_legend_handles_labels(), loc="outside lower center", ncols=2, fontsize=7,
-               frameon=False)
-    if title:
-        fig.suptitle(title)
+    body.legend(*ax_r.get_legend_handles_labels(), loc="outside lower center", ncols=1, frameon=False)
     return fig
 
 
 @styled
-def mill_scaling(scan, theory, *, title=None) -> Figure:
+def mill_scaling(scan, theory, *, title=None, claims=None) -> Figure:
     """Levine's mill against N (`SwarmReport.mill_scan`): M and P (median, and the range over seeds as
     bars), and the annulus' inner, mean and outer radius with the radii of a rigid ring mill of the
     same N (`varp.swarm.model.ring_mill_radii`; none where no ring can turn at the cruising speed)."""
-    fig = Figure(figsize=(9.0, 3.4), layout="constrained")
-    ax_o, ax_r = fig.subplots(1, 2, sharex=True)
+    fig = Figure(figsize=(PAGE_WIDTH, 3.8), layout="constrained")
+    body = titled(fig, title, claims, SOURCE, body_height=3.8)
+    ax_o, ax_r = body.subplots(1, 2, sharex=True)
     g = scan.groupby("N")
     N = np.array(sorted(g.groups), dtype=float)
     for column, marker, label in (("M", "o", "angular momentum M"), ("P", "s", "polarisation P")):
@@ -214,10 +225,12 @@ def mill_scaling(scan, theory, *, title=None) -> Figure:
     for ax in (ax_o, ax_r):
         ax.set_xscale("log")
         ax.set_xticks(N, [f"{n:g}" for n in N])
-        ax.minorticks_off()
+        ax.set_xticks([], minor=True)
         ax.set_xlabel("N")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    if title:
-        fig.suptitle(title)
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False)
+    # the radii span less than a decade: plain numbers at 1, 2, 5 x 10^k, not one lone power of ten
+    ax_r.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    ax_r.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    ax_r.yaxis.set_minor_formatter(NullFormatter())
     return fig

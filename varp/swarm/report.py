@@ -23,7 +23,7 @@ import pandas as pd
 from .. import claims
 from .._checks import flag, folder, positive_int
 from ..batch import run_threads
-from ..io import save_into
+from ..figures import save_into
 from ..paths import DATA, FIGURES
 from ..studies.adaptive import refine
 from .metrics import (
@@ -310,6 +310,11 @@ class SwarmReport:
         known = [(self.jobs[n], self.runs[n]) for n in SINGLE_RUNS if n in self.runs]
         scan = size_scan(exp, self.limits, workers=self.workers, known=known)
         return scan, ring_theory(exp, sorted(set(scan["N"])))
+
+    def claims_of(self, *names) -> pd.DataFrame:
+        """The claims about the named rows, judged on this run's metrics (what their figure shows)."""
+        mine = [c for c in claims.read_claims(SWARM_CLAIMS, "swarm") if c["experiment"] in names]
+        return claims.evaluate(mine, self.metrics)
 
     def save(self, fig, name: str):
         """Save a figure under `figures_dir` (when set); returns it, so the notebook shows it."""
