@@ -133,7 +133,8 @@ def test_figures_17_to_19_share_one_colour_scale():
 
 def test_a_settled_layout_is_frozen_and_draws_as_its_second_pass(tmp_path):
     """settle_layout runs the constrained layout twice and freezes it: a later save draws what an
-    unfrozen figure draws after two passes, and does not move anything again."""
+    unfrozen figure draws after two passes (to the 1e-7 of the page it rounds to), and does not move
+    anything again."""
     setup = kelly_setup("fig08")
     run = trajectory(setup)
 
@@ -144,14 +145,13 @@ def test_a_settled_layout_is_frozen_and_draws_as_its_second_pass(tmp_path):
     unfrozen.set_dpi(DPI)                          # the layout's text extents at the PNG's dpi
     engine = unfrozen.get_layout_engine()
     engine.execute(unfrozen)                       # the first pass; the save runs the second
-    reference = _io.BytesIO()
-    unfrozen.savefig(reference, format="png", dpi=DPI, metadata={"Software": None})
+    unfrozen.savefig(_io.BytesIO(), format="png", dpi=DPI, metadata={"Software": None})
+    reference = [ax.get_position().bounds for ax in unfrozen.axes]
     frozen = figure()
     settle_layout(frozen)
     assert type(frozen.get_layout_engine()).__name__ == "PlaceHolderLayoutEngine"
-    again = _io.BytesIO()
-    frozen.savefig(again, format="png", dpi=DPI, metadata={"Software": None})
-    assert again.getvalue() == reference.getvalue()
+    frozen.savefig(_io.BytesIO(), format="png", dpi=DPI, metadata={"Software": None})
+    assert np.allclose([ax.get_position().bounds for ax in frozen.axes], reference, rtol=0, atol=1e-6)
     positions = [ax.get_position().bounds for ax in frozen.axes]
     frozen.savefig(_io.BytesIO(), format="png", dpi=DPI)
     assert [ax.get_position().bounds for ax in frozen.axes] == positions   # a draw moves nothing
@@ -174,3 +174,16 @@ def test_fleet_robots_have_a_colour_each_and_the_swarm_a_colour_per_regime():
     assert len(styles) == 20                              # twenty robots, twenty colour-and-line pairs
     assert "#F0E442" not in {robot_style(i)["color"] for i in range(20)}     # no pale yellow on white
     assert len(set(REGIME_COLOUR.values())) == len(REGIME_COLOUR)
+
+
+def test_a_settled_layout_is_rounded_so_the_pdf_is_the_same_every_run():
+    """Constrained layout can place a panel 1e-13 of the page apart from one run to the next (its sums
+    follow memory addresses); settle_layout rounds every box to 1e-7 so that the PDF's coordinates,
+    which keep ten decimals, are the same bytes every run."""
+    setup = kelly_setup("fig09")
+    run = trajectory(setup)
+    fig = kelly_figure(run, setup, "Fig 9", plot_extent(setup, run), None, "")
+    settle_layout(fig)
+    boxes = [ax.get_position(original=True).bounds for ax in fig.axes]
+    boxes += [tuple(sf.bbox_relative.bounds) for sf in fig.subfigs]
+    assert all(abs(v * 1e7 - round(v * 1e7)) < 1e-6 for box in boxes for v in box)

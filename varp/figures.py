@@ -463,4 +463,23 @@ def settle_layout(fig, passes: int = 2) -> None:
     fig.set_dpi(DPI)        # text extents (and so the layout) at the dpi the PNG is saved at
     for _ in range(passes):
         engine.execute(fig)
+    _round_layout(fig)
     fig.set_layout_engine("none")
+
+
+def _round_layout(fig, digits: int = 7) -> None:
+    """Round every subfigure's box and every axes' position to `digits` decimals of the figure.
+
+    The constrained layout of nested subfigures sums some terms in an order that follows the artists'
+    memory addresses, so two runs can place a panel 1e-13 of the page apart: invisible in the PNG, but
+    written into the PDF's coordinates. Rounded (1e-7 of a 7.2 in page is 0.05 µm), the same figure
+    gives the same bytes.
+    """
+    def subfigures(f):
+        for sf in f.subfigs:
+            yield sf
+            yield from subfigures(sf)
+    for sf in subfigures(fig):
+        sf.bbox_relative.set_points(np.round(sf.bbox_relative.get_points(), digits))
+    for ax in fig.axes:
+        ax.set_position(np.round(ax.get_position(original=True).bounds, digits), which="original")
