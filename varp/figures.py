@@ -246,14 +246,28 @@ def _inside(extent, box, slack: float = 2.0) -> bool:
 
 
 # ---------------------------------------------------------------- the header: title, caption, verdicts
+MEASURE_DPI = 150    # the PNG's: its hinted glyphs are some 4 % wider than the PDF's
+
+
+@functools.lru_cache(maxsize=1)
+def _measurer() -> RendererAgg:
+    return RendererAgg(10, 10, MEASURE_DPI)
+
+
 def text_width(text: str, size: float, weight: str = "normal") -> float:
-    """The width in points of a line of text (mathtext included) at `size` points, as the PNG draws it
-    (at 150 dpi the hinted glyphs are some 4 % wider than the PDF's), in the style's fonts."""
-    dpi = 150
+    """The width in points of a line of text (mathtext included) at `size` points, as the PNG draws it,
+    in the style's fonts.
+
+    >>> 30 < text_width("hello world", 7) < 45
+    True
+    """
     with style.context(STYLE):
-        w = RendererAgg(10, 10, dpi).get_text_width_height_descent(
-            text, FontProperties(size=size, weight=weight), ismath=text.count("$") >= 2)[0]
-    return 72.0 * float(w) / dpi
+        return _width(text, FontProperties(size=size, weight=weight))
+
+
+def _width(text: str, font) -> float:
+    w = _measurer().get_text_width_height_descent(text, font, ismath=text.count("$") >= 2)[0]
+    return 72.0 * float(w) / MEASURE_DPI
 
 
 def wrap(text: str, size: float, width: float = PAGE_WIDTH - 0.25, indent: str = "    ",
@@ -267,16 +281,18 @@ def wrap(text: str, size: float, width: float = PAGE_WIDTH - 0.25, indent: str =
     True
     """
     lines = []
-    for paragraph in text.split("\n"):
-        line = ""
-        for word in paragraph.split(" "):
-            trial = f"{line} {word}" if line else word
-            if line and text_width(trial, size, weight) > 72.0 * width:
-                lines.append(line)
-                line = indent + word
-            else:
-                line = trial
-        lines.append(line)
+    with style.context(STYLE):
+        font = FontProperties(size=size, weight=weight)
+        for paragraph in text.split("\n"):
+            line = ""
+            for word in paragraph.split(" "):
+                trial = f"{line} {word}" if line else word
+                if line and _width(trial, font) > 72.0 * width:
+                    lines.append(line)
+                    line = indent + word
+                else:
+                    line = trial
+            lines.append(line)
     return lines
 
 
