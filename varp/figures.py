@@ -162,6 +162,7 @@ def symbols(text: str) -> str:
 PAGE_WIDTH = 7.2
 PAGE_HEIGHT = 9.0
 SMALLEST_FONT = 7.0
+DPI = 150     # the PNGs': a 7.2 in figure is 1080 px wide, 7 pt text 15 px tall
 
 #: Okabe and Ito's palette, safe for the common colour-vision deficiencies (the style's colour cycle).
 OKABE_ITO = {"blue": "#0072B2", "orange": "#E69F00", "green": "#009E73", "vermillion": "#D55E00",
@@ -246,28 +247,19 @@ def _inside(extent, box, slack: float = 2.0) -> bool:
 
 
 # ---------------------------------------------------------------- the header: title, caption, verdicts
-MEASURE_DPI = 150    # the PNG's: its hinted glyphs are some 4 % wider than the PDF's
-
-
 @functools.lru_cache(maxsize=1)
 def _measurer() -> RendererAgg:
-    return RendererAgg(10, 10, MEASURE_DPI)
-
-
-def text_width(text: str, size: float, weight: str = "normal") -> float:
-    """The width in points of a line of text (mathtext included) at `size` points, as the PNG draws it,
-    in the style's fonts.
-
-    >>> 30 < text_width("hello world", 7) < 45
-    True
-    """
-    with style.context(STYLE):
-        return _width(text, FontProperties(size=size, weight=weight))
+    return RendererAgg(10, 10, DPI)      # at the PNG's dpi: its hinted glyphs are some 4 % wider than the PDF's
 
 
 def _width(text: str, font) -> float:
+    """The width in points of a line of text (mathtext included) in `font`, as the PNG draws it.
+
+    >>> 30 < _width("hello world", FontProperties(size=7)) < 45
+    True
+    """
     w = _measurer().get_text_width_height_descent(text, font, ismath=text.count("$") >= 2)[0]
-    return 72.0 * float(w) / MEASURE_DPI
+    return 72.0 * float(w) / DPI
 
 
 def wrap(text: str, size: float, width: float = PAGE_WIDTH - 0.25, indent: str = "    ",
@@ -404,7 +396,6 @@ def potential_colorbar(fig, norm, cmap, ax, label: str, **kwargs):
 
 
 # ---------------------------------------------------------------- saving
-DPI = 150     # a 7.2 in figure is 1080 px wide: 7 pt text is 15 px tall
 
 
 def save_figure(fig, path, dpi: int = DPI) -> Path:
