@@ -5,7 +5,7 @@ drawing (the 3D surface apart), the layout and saving, for one Kelly figure of n
     .venv/bin/python benchmarks/figure_run.py fig02 --repeat 3
 
 Each phase is timed as `make figures`' runs go through it (`varp.kelly.report.KellyReport.show`):
-the compiled run, the layout settled in two passes and frozen (`varp.figures.settle_layout`), a PNG and a
+the compiled run, the layout settled in two passes and frozen (`varp.saving.settle_layout`), a PNG and a
 PDF. Beside them, for comparison, what the runs no longer do: the Python model's run of the same
 set-up (bit for bit the compiled one), a third layout pass, and the inline preview (dpi 60,
 bbox_inches="tight") that make figures' kernels no longer draw (their IPYTHONDIR=build/ipython has
@@ -57,7 +57,7 @@ def phases(exp: str, folder: Path) -> dict:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from varp.figures import save_figure, settle_layout
+    from varp.saving import save_figure, settle_layout
     from varp.kelly.figures import _surface_grid, kelly_figure, surface_view
     from varp.kelly.metrics import plot_extent
     from varp.kelly.report import KellyReport, caption_parameters

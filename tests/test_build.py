@@ -14,7 +14,7 @@ import matplotlib.figure
 import nbformat
 import pytest
 
-from varp.figures import save_figure
+from varp.saving import save_figure
 
 ROOT = Path(__file__).resolve().parent.parent
 

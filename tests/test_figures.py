@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from varp.figures import PIT_CMAP, POTENTIAL_CMAP, potential_scale, symbols
-from varp.figures import DPI, save_paper_figure, settle_layout
+from varp.saving import DPI, save_paper_figure, settle_layout
 from varp.kelly.compiled import trajectory
 from varp.kelly.figures import kelly_figure
 from varp.kelly.metrics import plot_extent

@@ -1,6 +1,6 @@
 """Every committed figure is laid out for the report's page, and every paper figure carries its verdicts.
 
-`varp.figures.save_figure` refuses a figure wider than 7.2 in, taller than 9 in or with text under 7 pt
+`varp.saving.save_figure` refuses a figure wider than 7.2 in, taller than 9 in or with text under 7 pt
 (`varp.figures.print_check`, which these tests also try on figures that break each rule), and writes the
 smallest font and the verdicts it drew into the file's metadata. Here every file of figures/ is read
 back: its size from the file itself (the PNG's pixels and dpi, the PDF's page box), its smallest font
@@ -60,7 +60,7 @@ def test_every_png_fits_the_page_with_no_text_under_7_pt(path):
         comment = im.text.get("Comment", "")
     assert width <= PAGE_WIDTH + 0.01 and height <= PAGE_HEIGHT + 0.01, (width, height)
     font = FONT.search(comment)
-    assert font, f"{path.name} was not saved by varp.figures.save_figure (no font record)"
+    assert font, f"{path.name} was not saved by varp.saving.save_figure (no font record)"
     assert float(font.group(1)) >= SMALLEST_FONT
 
 

@@ -28,7 +28,9 @@ and, shared by all of them:
     claims.py      the paper's claims as computed verdicts, and the report base class
     tables.py      data/ tables with their provenance columns, and overrides
     batch.py       where runs go: chunks, the process pool, threads, Dask, progress bars
-    io.py          atomic, byte-stable output of figures and tables
+    io.py          atomic output of figures and tables
+    figures.py     the figures' style, page (7.2 in, no text under 7 pt) and header of verdicts
+    saving.py      figures saved checked for the page, atomically, the same bytes for the same figure
     paths.py       where data/ and figures/ are
     _checks.py     input checks that name the parameter and the bad value
     warm.py        the numba loops several notebooks share, compiled once before make figures runs them

@@ -1,6 +1,6 @@
 """Atomic output: figures and tables are written to a temporary file in the target folder and renamed
 into place, so an interrupted run never leaves a half-written file behind (figures are saved, through
-`atomic_path`, by `varp.figures.save_figure`).
+`atomic_path`, by `varp.saving.save_figure`).
 """
 
 from __future__ import annotations

@@ -9,6 +9,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ..figures import OKABE_ITO, PAGE_WIDTH, header, styled
+from ..mvarp.figures import geodesic_circle
 from . import metrics as AM
 from .model import boresight
 
@@ -33,16 +34,6 @@ def _project(ax, pts, view, e1, e2, **kw):
         p = np.where(mask[:, None], pts, np.nan)
         ax.plot(p @ e1, p @ e2, ls=style, **kw)
         kw.pop("label", None)          # one legend entry per path
-
-
-def _circle(centre, radius):
-    """Points of S^2 at angle `radius` (rad) from `centre`."""
-    c = np.asarray(centre, dtype=float)
-    a = np.cross(c, [1.0, 0.0, 0.0] if abs(c[0]) < 0.9 else [0.0, 1.0, 0.0])
-    a /= np.linalg.norm(a)
-    b = np.cross(c, a)
-    t = np.linspace(0.0, 2.0 * math.pi, 241)[:, None]
-    return math.cos(radius) * c + math.sin(radius) * (np.cos(t) * a + np.sin(t) * b)
 
 
 @styled
@@ -71,7 +62,7 @@ def boresight_figure(items, title: str = "", claims=None) -> Figure:
         _project(ax, np.stack([np.cos(t) * np.cos(b), np.cos(t) * np.sin(b), np.sin(t)], -1), view, e1, e2,
                  color="0.8", lw=0.5)
     theta = math.radians(setup0.cone.cone_deg)
-    ring = _circle(sun, theta)
+    ring = geodesic_circle(sun, theta, n=241)
     ax.fill(ring @ e1, ring @ e2, color="#ffd54f", alpha=0.5, lw=0, label=f"keep-out cone ({setup0.cone.cone_deg:g}°)")
     ax.plot(ring @ e1, ring @ e2, color="#e6a700", lw=1.2)
     ax.plot(sun @ e1, sun @ e2, marker="*", ms=16, color="#e6a700", ls="", label="Sun direction")

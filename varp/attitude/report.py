@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from .. import claims as C
-from ..figures import save_into
+from ..saving import save_into
 from ..paths import DATA
 from .figures import boresight_figure
 from .metrics import metrics, subgroup_offset, target_distance

@@ -12,7 +12,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter, ScalarFormatter
 
-from ..figures import OKABE_ITO, PAGE_WIDTH, header, styled
+from ..figures import OKABE_ITO, PAGE_WIDTH, header, joined_legend, styled
 from ..kelly import fleet
 from ..manifolds import Sphere
 from ..mvarp import fleet as mvarp_fleet
@@ -55,6 +55,7 @@ def fleet_figure(run, setup, title: str, safety: float, claims=None, caption: st
     ax, zx, bx = body.subplots(1, 3, gridspec_kw={"width_ratios": [1.25, 0.95, 1]})
     marks = np.searchsorted(t, t[0] + (t[-1] - t[0]) * np.arange(1, DOTS + 1) / DOTS).clip(0, len(t) - 1)
     T = np.array([q.position for q in setup.targets])
+    plural = "s" if len(set(map(tuple, T))) > 1 else ""
     last = max(2, len(t) // 10)         # the last tenth of the run, where the robots end
     for i in range(n):
         ax.plot(Z[:, i, 0], Z[:, i, 1], lw=0.9, **robot_style(i))
@@ -66,7 +67,7 @@ def fleet_figure(run, setup, title: str, safety: float, claims=None, caption: st
         a.plot(T[:, 0], T[:, 1], "*", mfc="none", mec="k", mew=0.8, ms=10, zorder=5)
     ax.plot(Z[0, :, 0], Z[0, :, 1], "o", color="k", ms=3.0, zorder=6, label="starts")
     ax.plot([], [], "o", color="0.4", ms=2.2, label=f"a dot every {(t[-1] - t[0]) / DOTS:g} s")
-    ax.plot([], [], "*", mfc="none", mec="k", mew=0.8, ms=9, label="target" + ("s" if len(set(map(tuple, T))) > 1 else ""))
+    ax.plot([], [], "*", mfc="none", mec="k", mew=0.8, ms=9, label="target" + plural)
     obstacles = [o for o in setup.obstacles if o not in setup.walls]
     if obstacles:
         O = np.array([o.position for o in obstacles])
@@ -86,7 +87,7 @@ def fleet_figure(run, setup, title: str, safety: float, claims=None, caption: st
     zx.set_ylim(centre[1] - half, centre[1] + half)
     zx.set_aspect("equal")
     zx.set_xlabel("x (m)")
-    zx.set_title(f"(b) the last {(t[-1] - t[-last]):.0f} s round\nthe target" + ("s" if len(set(map(tuple, T))) > 1 else ""), loc="left")
+    zx.set_title(f"(b) the last {(t[-1] - t[-last]):.0f} s round\nthe target{plural}", loc="left")
     x0, x1 = ax.get_xlim()
     y0, y1 = ax.get_ylim()
     if 2 * half < 0.6 * min(x1 - x0, y1 - y0):      # a box only where (b) magnifies
@@ -145,10 +146,7 @@ def sphere_fleet_figure(run, setup, title: str, keep_apart: float, claims=None) 
     cx.plot(step, mvarp_fleet.pair_distance(Sphere(2), run), color="k", lw=0.9)
     cx.axhline(keep_apart, color=OKABE_ITO["vermillion"], ls="--", lw=1,
                label=f"half the pair's $\\ell_r$: {keep_apart:g} rad")
-    handles, labels = bx.get_legend_handles_labels()
-    more = cx.get_legend_handles_labels()
-    body.legend(list(handles) + list(more[0]), list(labels) + list(more[1]), loc="outside lower center",
-                ncols=4, frameon=False)
+    body.legend(*joined_legend(bx, cx), loc="outside lower center", ncols=4, frameon=False)
     cx.set_yscale("log")
     _plain_log_labels(cx)
     cx.set_xlabel("step")

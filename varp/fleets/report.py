@@ -15,7 +15,7 @@ import pandas as pd
 
 from .. import claims as C
 from .._checks import whole_number
-from ..figures import save_into
+from ..saving import save_into
 from ..paths import DATA
 from ..studies.support import support
 from .figures import fleet_figure, sphere_fleet_figure

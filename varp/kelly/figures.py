@@ -1,7 +1,7 @@
 """Figures of the Kelly-robot experiments (Figures 2-14): one function per kind of figure.
 
 Each function takes simulation results and returns a matplotlib `Figure`; nothing here simulates or
-saves (saving is `varp.figures.save_figure`).
+saves (saving is `varp.saving.save_figure`).
 """
 
 from __future__ import annotations
@@ -12,7 +12,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
-from ..figures import OKABE_ITO, PAGE_HEIGHT, PAGE_WIDTH, header, potential_colorbar, potential_scale, styled
+from ..figures import (OKABE_ITO, PAGE_HEIGHT, PAGE_WIDTH, header, joined_legend, potential_colorbar, potential_scale,
+                       styled)
 from ..potentials import potential
 from .metrics import unwrapped
 
@@ -168,10 +169,10 @@ def turns_after(theta, t, arrival_time) -> float:
     return float((u[after][-1] - u[after][0]) / (2 * math.pi)) if after.any() else 0.0
 
 
-def control_panels(axes, run, arrival_time=None, window=None, base=None, difference=False, mean=False,
+def control_panels(axes, run, arrival_time=None, window=None, base=None, difference=False, mean=None,
                    settings=None):
-    """F_R(t) and F_L(t) on one axis (with F_R - F_L when `difference`, and the run's mean thrust
-    (F_R + F_L)/2 as a dotted line when `mean`), θ(t) and the distance to the target, over the run or a
+    """F_R(t) and F_L(t) on one axis (with F_R - F_L when `difference`, and `mean`, the run's and the
+    base's mean thrust (metric `mean_thrust`), as dotted lines), θ(t) and the distance to the target, over the run or a
     `window` (t0, t1); a variant's base run in grey under them. With `settings` (data/metric_settings.csv's
     Kelly rows) the distance panel draws the arrival radius and shades the settling time after arrival,
     which the claims on the orbit skip.
@@ -198,11 +199,10 @@ def control_panels(axes, run, arrival_time=None, window=None, base=None, differe
     if difference:
         ax_f.plot(t[keep], (run["FR"] - run["FL"]).to_numpy()[keep], color="k", lw=0.6,
                   label="$F_R - F_L$")
-    if mean and window is None:
-        for r, colour, who in ((run, "k", ""),) + (((base[0], BASE_COLOUR, base[2].split(",")[0] + ": "),)
-                                                   if base is not None else ()):
-            m = float(np.mean(0.5 * (r["FR"] + r["FL"])))
-            ax_f.axhline(m, color=colour, ls=":", lw=1.0, label=f"{who}mean thrust {m:.3g} N")
+    if mean is not None and window is None:
+        for m, colour, who in zip(mean, ("k", BASE_COLOUR), ("", f"{base[2].split(',')[0]}: " if base else "")):
+            if m is not None:
+                ax_f.axhline(m, color=colour, ls=":", lw=1.0, label=f"{who}mean thrust {m:.3g} N")
     ax_f.axhline(0, color="0.6", lw=0.5)
     ax_f.set_ylabel("fan thrust (N)")
     shown = keep & ((t <= arrival_time) if arrived and window is None else True)
@@ -251,7 +251,8 @@ def _with_distance(run, setup):
 
 @styled
 def kelly_figure(run, setup, title: str, extent, arrival_time=None, subtitle: str = "", claims=None,
-                 base=None, names=None, read=(), source: str = "data/kelly_claims.csv", settings=None) -> Figure:
+                 base=None, names=None, read=(), source: str = "data/kelly_claims.csv", settings=None,
+                 mean_thrust=None) -> Figure:
     """A Figure-2-to-14 style figure, laid out for a 7.2 in page: a header (the title with how many
     claims hold, the caption's parameters, one line per claim with its verdict and measured value,
     `claims` being the experiment's claims table); (a) target approaching: the plan view, the orbit
@@ -260,7 +261,8 @@ def kelly_figure(run, setup, title: str, extent, arrival_time=None, subtitle: st
     thrusts chatter. `base` (run, setup, label) is a variant's base figure, drawn in grey under it in (a)
     and (b);
     `names` the obstacles' labels (`obstacle_names`); `read` the metrics any claim reads of this run
-    (`varp.claims.metrics_read`): the thrust panels draw F_R - F_L and the mean thrust where one does;
+    (`varp.claims.metrics_read`): the thrust panels draw F_R - F_L where one does, and `mean_thrust`
+    (the run's and the base's metric, where a claim reads it);
     `settings` the metrics' settings, whose arrival radius and settling time the distance panels draw."""
     fig = Figure(figsize=(PAGE_WIDTH, PAGE_HEIGHT), layout="constrained")
     body = header(fig, title, subtitle, claims, source)
@@ -288,12 +290,10 @@ def kelly_figure(run, setup, title: str, extent, arrival_time=None, subtitle: st
     shown = _with_distance(run, setup)
     difference = bool(set(read) & set(DIFFERENCE_METRICS))
     axes = middle.subplots(1, 3)
-    control_panels(axes, shown, arrival_time, base=base_run, difference=difference, mean="mean_thrust" in read,
+    control_panels(axes, shown, arrival_time, base=base_run, difference=difference, mean=mean_thrust,
                    settings=settings)
-    handles, labels = axes[0].get_legend_handles_labels()
-    more = axes[2].get_legend_handles_labels()
-    middle.legend(list(handles) + list(more[0]), list(labels) + list(more[1]), loc="outside lower center",
-                  ncols=3, fontsize=7, frameon=False, handlelength=2.0)
+    middle.legend(*joined_legend(axes[0], axes[2]), loc="outside lower center", ncols=3, fontsize=7,
+                  frameon=False, handlelength=2.0)
     # (c) is the run's own chatter after its own arrival: the base's, at other times of its run, is not drawn
     control_panels(bottom.subplots(1, 3), shown, arrival_time, window=(t0, t1), difference=difference,
                    settings=settings)

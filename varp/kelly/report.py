@@ -15,7 +15,8 @@ import numpy as np
 import pandas as pd
 
 from ..claims import CLAIM_TABLES, ClaimsReport, claims_for, evaluate, metrics_read, read_claims, references, support_table
-from ..figures import OVERRIDDEN_NOTE, caption_line, marks, parameter_text, radians_text, save_paper_figure, symbols
+from ..figures import OVERRIDDEN_NOTE, caption_line, marks, parameter_text, radians_text, symbols
+from ..saving import save_paper_figure
 from ..paths import DATA
 from ..tables import pick
 from .figures import kelly_figure, obstacle_names
@@ -46,6 +47,10 @@ class KellyReport(ClaimsReport):
     def __init__(self, experiment: str = "all", overrides: dict | None = None, figures_dir=None,
                  method: str = "euler"):
         super().__init__(kelly_rows(), KELLY_CLAIMS, "kelly", overrides, figures_dir, method)
+        # the Kelly model's other claims tables (Fig 8's corridor: notebook 06), read once for the figures
+        self.other_tables = {path: read_claims(path, "kelly") for path in (DATA / f"{name}_claims.csv"
+                             for name, (model, _) in CLAIM_TABLES.items() if model == "kelly")
+                             if path != KELLY_CLAIMS}
         if not isinstance(experiment, str):
             raise ValueError(f"experiment must be 'all' or a row of {KELLY_TABLE.name}, got {experiment!r}")
         if experiment == "all":
@@ -92,6 +97,7 @@ class KellyReport(ClaimsReport):
         table = self.claims_table(exp)
         others, sources = self.other_claims(exp)
         base = base_of(exp, self.rows)
+        read = metrics_read(self.claims, list(self.rows))[exp]       # what any claim reads of this run
         referrers = sorted({c["experiment"] for c in self.claims if c["reference"] == exp and c["experiment"] != exp})
         fig = kelly_figure(run, setup, title, plot_extent(setup, run), m["arrival_time"],
                            caption_parameters(setup.row)          # the run's values, overridden or not
@@ -100,8 +106,9 @@ class KellyReport(ClaimsReport):
                            base=None if base is None else (self.run(base), self.setup(base),
                                                            f"{self.rows[base]['figure']}, for comparison"),
                            names=obstacle_names(setup, None if base is None else self.setup(base)),
-                           read=metrics_read(self.claims, list(self.rows))[exp], source=" and ".join(sources),
-                           settings=self.settings)
+                           read=read, source=" and ".join(sources), settings=self.settings,
+                           mean_thrust=(m["mean_thrust"], self.metrics(base)["mean_thrust"] if base else None)
+                           if "mean_thrust" in read else None)
         if self.figures_dir is not None:
             save_paper_figure(fig, self.figures_dir, exp)
         self.judge(table)
@@ -113,11 +120,8 @@ class KellyReport(ClaimsReport):
         figure, and the tables the figure's verdicts come from."""
         sources = [f"data/{KELLY_CLAIMS.name}"]
         tables = []
-        for name, (model, _) in CLAIM_TABLES.items():
-            path = DATA / f"{name}_claims.csv"
-            if model != "kelly" or path == KELLY_CLAIMS:
-                continue
-            mine = claims_for(read_claims(path, "kelly"), exp)
+        for path, claims in self.other_tables.items():
+            mine = claims_for(claims, exp)
             if mine:
                 tables.append(evaluate(mine, {e: self.metrics(e) for e in {exp} | references(mine)}))
                 sources.append(f"data/{path.name}")

@@ -126,7 +126,8 @@ def sphere_panel(ax, run, setup, title: str = "", image=None, norm=None, cmap=No
                  arrival_radius=None, capture_radius=None):
     """Draw one panel: the potential as colour on the visible half of S^2 (in the figure's one colour
     scale, `norm` and `cmap`), the path (its far half faint), the start, the target and the
-    obstacles; `zoom` the half-width of the orbit inset, shared by every panel of a figure."""
+    obstacles; `zoom` the half-width of the orbit inset (shared by every panel of a figure), None for
+    no inset."""
     frame, V, depth = image if image is not None else potential_image(run, setup)
     inside = ~np.isnan(V)
     if norm is None:
@@ -155,7 +156,7 @@ def sphere_panel(ax, run, setup, title: str = "", image=None, norm=None, cmap=No
     ax.set_aspect("equal")
     ax.set_axis_off()
     ax.set_title(title, fontsize=7, loc="left")
-    if zoom is not None and inset_fits(x, y, front, setup, frame, zoom):
+    if zoom is not None:
         orbit_inset(ax, x, y, setup, frame, zoom, arrival_radius, capture_radius)
 
 
@@ -176,11 +177,6 @@ def magnification(zoom: float) -> float:
     4.63
     """
     return INSET * LIMIT / zoom
-
-
-def inset_fits(x, y, front, setup, frame, zoom) -> bool:
-    d = _tail_distance(x, y, front, setup, frame)
-    return bool(np.isfinite(d) and d <= zoom)
 
 
 def orbit_inset(ax, x, y, setup, frame, half: float, arrival_radius=None, capture_radius=None) -> None:
@@ -291,7 +287,7 @@ def sphere_figure(panels, title: str, arrival_radius=None, claims=None, caption:
     for k, ((run, setup, panel_title), image) in enumerate(zip(everything, images)):
         mine = k < len(panels)
         sphere_panel(spheres[k], run, setup, panel_title if mine else f"for comparison: {panel_title}",
-                     image, norm, cmap, zoom, arrival_radius, capture_radius)
+                     image, norm, cmap, zoom if zoom is not None and tails[k] <= zoom else None, arrival_radius, capture_radius)
         distance_panel(lower[k], run, setup, arrival_radius, None if mine else "0.5", capture_radius)
     potential_colorbar(body, norm, cmap, spheres + lower, "potential V (eq 40), on the visible halves",
                        location="bottom", shrink=0.5, aspect=40, pad=0.01)

@@ -12,7 +12,7 @@ import pandas as pd
 
 from .. import claims as C
 from ..figures import OVERRIDDEN_NOTE, caption_line, marks
-from ..figures import save_paper_figure
+from ..saving import save_paper_figure
 from ..paths import DATA
 from .figures import potential_extremes, sphere_figure
 from .metrics import metrics

@@ -120,10 +120,11 @@ def _outcome_image(ax, m, extent, **kwargs) -> None:
 
 
 def _interpolated(m) -> str:
-    """A panel title's note on an adaptive map: how many cells were run (the others interpolated)."""
+    """A panel title's second line on an adaptive map: how many cells were run (the others
+    interpolated); empty when every cell was run."""
     if m.computed.all():
         return ""
-    return f" ({100 * m.computed.mean():.0f} % of cells run, the others interpolated)"
+    return f"\n({100 * m.computed.mean():.0f} % of cells run, the others interpolated)"
 
 
 @styled
@@ -159,7 +160,7 @@ def basin(m, title: str, claims=None) -> Figure:
         ax.set_ylabel("start y (m)")
     body.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=5, frameon=False)
     axes[0].set_title("outcome from each start\n(dashed: the obstacles' $\\ell_r^O$; solid: collision radius)")
-    axes[1].set_title("arrival time" + ("\n" + _interpolated(m).strip() if _interpolated(m) else ""))
+    axes[1].set_title("arrival time" + _interpolated(m))
     return fig
 
 
@@ -191,7 +192,7 @@ def regimes(m, other, other_name, panels, rows: dict) -> Figure:
         ax.set_ylabel("target's attraction $C_a^T$")
     fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncols=4, frameon=False)
     axes[0].set_title("regime after 5000 steps of eq 52 (h = 0.01)")
-    axes[1].set_title("how far from the target it ends up" + ("\n" + _interpolated(m).strip() if _interpolated(m) else ""))
+    axes[1].set_title("how far from the target it ends up" + _interpolated(m))
     fig.suptitle(f"S²-VARP, Figures 15-16: {m.shape[0]} × {m.shape[1]} values of ($\\alpha$, $C_a^T$)")
     return fig
 

@@ -23,7 +23,7 @@ import pandas as pd
 from .. import claims
 from .._checks import flag, folder, positive_int
 from ..batch import run_threads
-from ..figures import save_into
+from ..saving import save_into
 from ..paths import DATA, FIGURES
 from ..studies.adaptive import refine
 from .metrics import (
