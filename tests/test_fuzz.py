@@ -16,7 +16,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from varp._checks import whole_number
+from varp.checks import whole_number
 from varp.attitude.report import AttitudeReport
 from varp.fleets.report import check_parameters as check_fleet_parameters
 from varp.kelly.report import KellyReport

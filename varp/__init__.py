@@ -32,7 +32,7 @@ and, shared by all of them:
     figures.py     the figures' style, page (7.2 in, no text under 7 pt) and header of verdicts
     saving.py      figures saved checked for the page, atomically, the same bytes for the same figure
     paths.py       where data/ and figures/ are
-    _checks.py     input checks that name the parameter and the bad value
+    checks.py      input checks that name the parameter and the bad value
     warm.py        the numba loops several notebooks share, compiled once before make figures runs them
     parameters.py  a notebook's papermill parameters checked by name (a misspelt one is refused)
     uv_install.py  make setup's installer: uv, given the package index settings pip has

@@ -33,7 +33,7 @@ from multiprocessing import get_context
 import numpy as np
 import pandas as pd
 
-from ._checks import check_memory, nonnegative, positive_int
+from .checks import check_memory, nonnegative, positive_int
 from .potentials import check_magnitudes, slope_columns
 
 OUTCOMES = ("timed_out", "reached", "collided")

@@ -38,7 +38,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from ._checks import MAX_MAGNITUDE, finite_array, finite_real, finite_vector, nonnegative, positive
+from .checks import MAX_MAGNITUDE, finite_array, finite_real, finite_vector, nonnegative, positive
 
 
 #: The experiment tables' columns of a target's and of the obstacles' magnitudes and lengths, the

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ._checks import folder
+from .checks import folder
 from .claims import check, claims_for, evaluate, read_claims, references, report
 from .paths import FIGURES, SETTINGS
 from .tables import read_settings

@@ -23,7 +23,7 @@ import json
 import math
 from pathlib import Path
 
-from ._checks import MAX_MAGNITUDE
+from .checks import MAX_MAGNITUDE
 from .io import write_text
 
 PROVENANCE = ("stated", "chosen", "why")

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import finite_vector, nonnegative, positive
+from ..checks import finite_vector, nonnegative, positive
 from ..manifolds import SO3, Sphere
 from ..manifolds.so3 import expm_so3
 from ..potentials import profile, profile_slope

@@ -22,7 +22,7 @@ ValueError: la_T (ℓ_a, the target's attractive range, m) must be > 0, got 0.0
 
 from __future__ import annotations
 
-from .._checks import finite_real, nonnegative, positive
+from ..checks import finite_real, nonnegative, positive
 from ..kelly.compiled import trajectory
 from ..kelly.metrics import arrival_index, distance_to
 from ..kelly.setups import kelly_rows, kelly_setup

@@ -8,7 +8,7 @@ slider moves). In a batch run (`VARP_BATCH` set: make test, make figures) or wit
 frontend (papermill, nbval, nbconvert: they run the kernel with stdin off) `explore` shows that
 first figure alone, as a PNG, so that a notebook's stored output is a figure and no widget state.
 
->>> from varp._checks import positive
+>>> from varp.checks import positive
 >>> s = Slider("alpha", "α (N)", 0.05, 2.0, 0.05, "α, the self-propelling magnitude, N", positive)
 >>> s.clip(5.0), s.clip(0.2)
 (2.0, 0.2)
@@ -38,7 +38,7 @@ WIDGET_DPI = 72
 @dataclass(frozen=True)
 class Slider:
     """One slider: the explorer's parameter `name`, its label, range and step, what it is (for
-    error messages) and the varp check its value must pass (`varp._checks.positive`, ...)."""
+    error messages) and the varp check its value must pass (`varp.checks.positive`, ...)."""
 
     name: str
     label: str

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._checks import finite_real, nonnegative, positive
+from ..checks import finite_real, nonnegative, positive
 from ..mvarp.compiled import trajectory
 from ..mvarp.metrics import distance_to, first_arrival
 from ..mvarp.setups import sphere_rows, sphere_setup

@@ -14,7 +14,7 @@ import re
 import pandas as pd
 
 from .. import claims as C
-from .._checks import whole_number
+from ..checks import whole_number
 from ..saving import save_into
 from ..paths import DATA
 from ..studies.support import support

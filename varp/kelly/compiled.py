@@ -35,7 +35,7 @@ import pandas as pd
 from numba import njit
 
 from .. import batch as B
-from .._checks import non_finite_state, positive
+from ..checks import non_finite_state, positive
 from ..potentials import check_sources, exponential_only, slope_columns
 from . import model
 from .setups import KellySetup

@@ -31,7 +31,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from .._checks import check_memory, finite_real, non_finite_state, positive
+from ..checks import check_memory, finite_real, non_finite_state, positive
 from ..potentials import Source, check_sources, planar_gradient, planar_terms, slope_columns
 from . import compiled
 from .model import COLUMNS, KELLY, Robot, check_run, check_start, plant_rates, thrusts_from_gradient, wrap_angle

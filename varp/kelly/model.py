@@ -36,7 +36,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
-from .._checks import (
+from ..checks import (
     check_memory,
     check_stable_step,
     finite_real,
@@ -203,7 +203,7 @@ def check_step(h: float, robot: Robot, method: str = "euler") -> float:
 
 def check_run(t_final: float, h: float, robot: Robot, method: str = "euler") -> int:
     """The number of steps of a run of t_final at step h, once the step is stable (`check_step`) and
-    the run's table fits in memory (`varp._checks.check_memory`)."""
+    the run's table fits in memory (`varp.checks.check_memory`)."""
     steps = n_steps(positive("t_final", t_final), check_step(h, robot, method))
     check_memory("t_final / h", steps, (steps + 1) * len(COLUMNS) * 8 * 2,
                  f"the run's table of {len(COLUMNS)} columns per step")

@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from .._checks import nonnegative
+from ..checks import nonnegative
 from ..paths import DATA
 from ..potentials import OBSTACLE_COLUMNS, TARGET_COLUMNS, Source
 from ..tables import pick, read_table, spread, with_overrides

@@ -18,7 +18,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from .._checks import NonFiniteValue, finite_array, finite_vector
+from ..checks import NonFiniteValue, finite_array, finite_vector
 
 
 def _dot(a, b):

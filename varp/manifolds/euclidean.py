@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._checks import finite_vector
+from ..checks import finite_vector
 from .base import Manifold, _finite_points, _norm
 
 

@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from .._checks import finite_array, positive
+from ..checks import finite_array, positive
 from .base import Manifold, _finite_points
 
 _I3 = np.eye(3)

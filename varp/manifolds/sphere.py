@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .._checks import finite_vector, positive
+from ..checks import finite_vector, positive
 from .base import Manifold, _dot, _finite_points, _norm
 
 

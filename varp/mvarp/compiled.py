@@ -28,7 +28,7 @@ import pandas as pd
 from numba import njit
 
 from .. import batch as B
-from .._checks import check_stable_step, non_finite_state, nonnegative, positive, positive_int
+from ..checks import check_stable_step, non_finite_state, nonnegative, positive, positive_int
 from ..manifolds import Sphere, aimed_velocity, latlon_to_point
 from ..manifolds.compiled import s2_dist, s2_exp, s2_log, s2_transport
 from ..potentials import exponential_only, slope_columns

@@ -39,7 +39,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .._checks import NonFiniteValue, check_memory, finite_array, non_finite_state
+from ..checks import NonFiniteValue, check_memory, finite_array, non_finite_state
 from ..manifolds import Manifold
 from ..potentials import Source, check_magnitudes, profile_slope
 from .model import ControlField, _check_manifold, _check_start, check_resolution, check_run, columns

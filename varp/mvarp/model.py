@@ -38,7 +38,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from .._checks import (
+from ..checks import (
     NonFiniteValue,
     check_memory,
     check_stable_step,
@@ -250,7 +250,7 @@ def check_resolution(manifold: Manifold, sources, alpha: float, mu: float, h: fl
 def check_run(steps, h, mu, k: int) -> tuple[int, float, float]:
     """(steps, h, mu) checked: h mu < 2, where eq 52's factor (1 - h mu) and the Heun step stay
     stable (past it, friction alone makes |v| grow every step), and a table of steps + 1 rows of
-    2 + 2k numbers that fits in memory (`varp._checks.check_memory`)."""
+    2 + 2k numbers that fits in memory (`varp.checks.check_memory`)."""
     mu = positive("mu", mu)
     h = positive("h", h)
     steps = positive_int("steps", steps)

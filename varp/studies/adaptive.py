@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .._checks import flag, positive_int
+from ..checks import flag, positive_int
 
 #: The offsets of a cell's eight neighbours: the four sharing a side, then the four sharing a corner.
 NEIGHBOURS = ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1))

@@ -31,7 +31,7 @@ import pandas as pd
 import sympy as sp
 from scipy.optimize import minimize
 
-from .._checks import positive, positive_int
+from ..checks import positive, positive_int
 from ..attitude import attitude_setup
 from ..manifolds import Euclidean
 from ..mvarp.metrics import positions, velocities

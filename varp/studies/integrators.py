@@ -35,7 +35,7 @@ from scipy.integrate import solve_ivp
 
 from .. import batch
 from .. import claims as C
-from .._checks import flag, folder, names_in, positive, positive_int, positive_list, step_count
+from ..checks import flag, folder, names_in, positive, positive_int, positive_list, step_count
 from ..kelly import compiled as kelly_compiled
 from ..kelly import model as kelly_model
 from ..kelly.metrics import metrics as kelly_metrics

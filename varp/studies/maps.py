@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 
 from .. import claims as C
-from .._checks import check_memory, choice, flag, folder, positive, positive_int
+from ..checks import check_memory, choice, flag, folder, positive, positive_int
 from ..batch import check_scheduler, dask_client  # noqa: F401 (dask_client: notebook 06 calls M.dask_client)
 from ..kelly import compiled as kelly_compiled
 from ..kelly.metrics import lateral_deviation

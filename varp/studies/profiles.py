@@ -23,7 +23,7 @@ from dataclasses import replace
 import pandas as pd
 
 from .. import claims as C
-from .._checks import positive
+from ..checks import positive
 from ..kelly.metrics import metrics as kelly_metrics
 from ..kelly.setups import kelly_setup
 from ..mvarp.metrics import metrics as sphere_metrics

@@ -34,7 +34,7 @@ import numpy as np
 import pandas as pd
 
 from .. import claims as C
-from .._checks import choice, flag, folder, positive_int, whole_number
+from ..checks import choice, flag, folder, positive_int, whole_number
 from ..batch import check_scheduler, map_tasks
 from ..fleets import metrics as fleet_metrics
 from ..fleets import setups as fleet_setups

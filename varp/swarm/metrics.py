@@ -20,7 +20,7 @@ import numpy as np
 from scipy import stats
 from scipy.sparse.csgraph import connected_components
 
-from .._checks import check_memory, positive
+from ..checks import check_memory, positive
 from .model import SwarmRun, check_positions
 
 #: The regimes `classify` returns.

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy import optimize
 
-from .._checks import (
+from ..checks import (
     check_memory,
     check_stable_step,
     finite_array,
@@ -166,7 +166,7 @@ def simulate(x0, v0, steps, h, *, alpha, beta, Ca, la, Cr, lr, mass=1.0, record_
     Raises
     ------
     ValueError
-        For bad input (naming the parameter and value), and via `varp._checks.non_finite_state` if the state
+        For bad input (naming the parameter and value), and via `varp.checks.non_finite_state` if the state
         stops being finite (h too large).
     """
     x = check_positions("x0", x0)

@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 from .. import claims
-from .._checks import flag, folder, positive_int
+from ..checks import flag, folder, positive_int
 from ..batch import run_threads
 from ..saving import save_into
 from ..paths import DATA, FIGURES

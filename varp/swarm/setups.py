@@ -10,7 +10,7 @@ the regime kinds of data/claim_kinds.csv, so a regime and a claim about it are r
 from __future__ import annotations
 
 from .. import claims
-from .._checks import check_memory, nonnegative, positive_int
+from ..checks import check_memory, nonnegative, positive_int
 from ..paths import DATA
 from ..tables import read_table
 from .model import (
