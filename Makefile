@@ -79,7 +79,7 @@ $(STAMP): environment.txt
 # Each notebook depends on the shared core (varp/*.py) and on every module of the parts it uses, so
 # these lists follow the package's folders and cannot drift from the imports.
 CORE_SRC := $(wildcard varp/*.py) varp/report.mplstyle data/metric_settings.csv data/claim_kinds.csv data/claim_readings.csv
-KELLY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py) data/kelly_claims.csv
+KELLY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py) varp/studies/placement.py data/kelly_claims.csv
 KELLY_NB := notebooks/03_kelly_experiments.ipynb
 KELLY_IDS := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {print $$1}' data/kelly_experiments.csv)
 # Each of the paper's figures (Figs 2-14 here, 15-20 below) is a PNG and a vector PDF for print:
@@ -89,7 +89,7 @@ KELLY_FIGS := $(call paper_figs,$(KELLY_IDS))
 
 # The swarm notebook makes all its figures in one run (its rows are one study, not one figure each):
 # the committed notebook runs CI-sized scans and a 12 x 12 diagram, `make figures` the full size.
-SWARM_SRC := $(CORE_SRC) $(wildcard varp/swarm/*.py) varp/studies/adaptive.py data/swarm_claims.csv
+SWARM_SRC := $(CORE_SRC) $(wildcard varp/swarm/*.py) varp/studies/adaptive.py varp/studies/swarm_scans.py data/swarm_claims.csv
 SWARM_NB := notebooks/01_levine_swarm.ipynb
 SWARM_FIGS := $(addprefix figures/swarm_,mill_snapshots.png mill_order_parameters.png \
   regimes_mill_snapshots.png regimes_flock_snapshots.png regimes_collapse_snapshots.png \

@@ -64,7 +64,7 @@ def bench_forces(kernel, N: int, repeats: int, calls: int):
     if kernel == "numpy":
         run = lambda: [numpy_forces(x0, **POTENTIAL) for _ in range(calls)]  # noqa: E731
     else:  # the numba kernel's own Python source, as NUMBA_DISABLE_JIT=1 would run it
-        py_forces = compiled._potential_forces.py_func
+        py_forces = compiled.potential_forces.py_func
         terms = model.slope_terms(**POTENTIAL)
         force = np.empty_like(x0)
         run = lambda: [py_forces(x0, *terms, force) for _ in range(calls)]  # noqa: E731

@@ -82,9 +82,9 @@ def test_subgroup_start_stays_on_the_subgroup_until_it_arrives():
 
 def test_cone_keeps_the_boresight_out_where_the_unguarded_slew_goes_in():
     guarded, bare = attitude_setup("cone"), attitude_setup("subgroup")
-    a = guarded.cone.sun_angle(positions(guarded.simulate(steps=1200)))
-    b = bare.cone.sun_angle(positions(bare.simulate(steps=1200)))
-    theta = np.radians(guarded.cone.cone_deg)
+    a = guarded.scene["cone"].sun_angle(positions(guarded.simulate(steps=1200)))
+    b = bare.scene["cone"].sun_angle(positions(bare.simulate(steps=1200)))
+    theta = np.radians(guarded.scene["cone"].cone_deg)
     assert a.min() > theta > b.min()
 
 

@@ -287,7 +287,7 @@ def test_kelly_batch_bad_input(kwargs, match):
     (dict(capture_radius=-1.0), r"capture_radius must be >= 0, got -1\.0"),
     (dict(setup=replace(FIG15, h=-0.01)), r"h must be > 0, got -0\.01"),
     (dict(setup=replace(FIG15, method="rk4")), r"setup.method must be one of \('euler', 'heun'\)"),
-    (dict(setup=FIG03), r"setup must be a varp.mvarp.setups.SphereSetup"),
+    (dict(setup=FIG03), r"setup must be a varp.mvarp.setups.MvarpSetup"),
 ])
 def test_sphere_batch_bad_input(kwargs, match):
     args = dict(setup=FIG15, vary=None, arrival_radius=0.1, capture_radius=0.2, workers=1, progress=False)

@@ -7,7 +7,6 @@ S^2, the pair repulsion keeping agents apart, and every bad input refused by nam
 import numpy as np
 import pytest
 
-from varp.fleets import sphere_loop
 from varp.fleets.setups import spacing_overrides, sphere_fleet_rows, sphere_fleet_setup
 from varp.manifolds import Euclidean, Sphere, aimed_velocity, latlon_to_point
 from varp.mvarp import fleet, model
@@ -205,39 +204,48 @@ def test_pair_magnitude_and_length_are_required():
         fleet.simulate(S2, SOURCES, STARTS, VELS, alpha=1.0, mu=4.0, steps=1, lr_pair=0.1)
 
 
-# --- the batched twin (varp.fleets.sphere_loop) ---------------------------------------------------------
+# --- all agents at once: the batch is the one-state arithmetic, element by element ---------------------
 
 def assert_same_table(a, b):
     assert list(a.columns) == list(b.columns) and list(a.dtypes) == list(b.dtypes)
     np.testing.assert_array_equal(a.to_numpy(), b.to_numpy())
 
 
-@pytest.mark.parametrize("pair", [dict(Cr_pair=1.0, lr_pair=0.1), dict(Ca_pair=0.5, la_pair=0.3, Cr_pair=2.0, lr_pair=0.1),
-                                  dict(Cr_pair=0.0, lr_pair=0.1)])
-def test_batched_twin_is_the_reference_bit_for_bit(pair):
-    a = sphere_loop.simulate(S2, SOURCES, STARTS, VELS, h=0.01, **KW, **pair)
-    b = fleet.simulate(S2, SOURCES, STARTS, VELS, h=0.01, **KW, **pair)
-    assert_same_table(a, b)
+def agent_by_agent(M, sources, x0, v0, alpha, mu, steps, h, pair):
+    """The fleet written out agent by agent through the one-state faces: each agent's u from the
+    model's ControlField at its own state plus its row of the pair sum, then eq 52 (euler_step)."""
+    field = model.ControlField(M, sources, alpha)
+    X, V = [np.array(x) for x in x0], [np.array(v) for v in v0]
+    rows = [[X[i], V[i]] for i in range(len(X))]
+    for _ in range(steps):
+        P = fleet.pair_force(M, np.array(X), *pair)
+        new = [model.euler_step(M, X[i], V[i], field(X[i], V[i]) + P[i], h, 1.0 - h * mu) for i in range(len(X))]
+        X, V = [a for a, _ in new], [b for _, b in new]
+        rows += [[X[i], V[i]] for i in range(len(X))]
+    return np.array([np.concatenate(r) for r in rows])
 
 
-def test_batched_twin_is_the_reference_on_drawn_formations():
+@pytest.mark.parametrize("pair", [(0.0, 1.0, 1.0, 0.1), (0.5, 0.3, 2.0, 0.1)])
+def test_the_fleet_is_its_agents_one_by_one_bit_for_bit(pair):
+    run = fleet.simulate(S2, SOURCES, STARTS, VELS, alpha=1.0, mu=4.0, steps=120, h=0.01,
+                         Ca_pair=pair[0], la_pair=pair[1], Cr_pair=pair[2], lr_pair=pair[3])
+    by_hand = agent_by_agent(S2, SOURCES, STARTS, VELS, 1.0, 4.0, 120, 0.01, pair)
+    np.testing.assert_array_equal(run[state_columns(3)].to_numpy(), by_hand)
+
+
+def test_the_table_fleet_and_drawn_formations_run_and_stay_on_the_sphere():
     row = sphere_fleet_rows()["sphere_fleet"]
     priors = read_priors("sphere_fleet")
     for seed in (None, 0, 7):
         over = {"steps": 400} if seed is None else {**spacing_overrides(row, draw_values(priors, seed)), "steps": 400}
-        setup = sphere_fleet_setup("sphere_fleet", over)
-        assert_same_table(setup.simulate(), setup.simulate(batched=False))
+        run = sphere_fleet_setup("sphere_fleet", over).simulate()
+        X = run[["x1", "x2", "x3"]].to_numpy()
+        assert np.abs(np.linalg.norm(X, axis=1) - 1.0).max() < 1e-12
 
 
-def test_batched_twin_refuses_or_declines_where_the_reference_refuses():
+def test_a_fleet_refuses_a_start_antipodal_to_a_source_before_any_step():
     x0 = latlon_to_point([0.0, 10.0], [0.0, 0.0])
     far = Source(tuple(-x0[0]), Ca=1.0, la=0.5)       # the first agent starts at its antipode
     kw = dict(alpha=1.0, mu=4.0, steps=5, h=0.01, Cr_pair=1.0, lr_pair=0.1)
-    with pytest.raises(ValueError, match="antipodal"):
-        sphere_loop.simulate(S2, [far], x0, np.zeros((2, 3)), **kw)      # the reference's own checks
-    # a step the reference would refuse (a point off the sphere, a velocity not tangent): declined
-    assert sphere_loop._off(S2, x0 * 1.01)
-    assert sphere_loop._off(S2, x0, np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]))
-    assert not sphere_loop._off(S2, x0, np.array([[0.0, 1.0, 0.0], [0.0, 1.0, 0.0]]))
-    # a plane fleet is not the twin's: it declines, and the caller runs the reference
-    assert sphere_loop.simulate(R2, PLANE_SOURCES, [[0.0, 0.0], [0.5, 0.5]], np.zeros((2, 2)), **kw) is None
+    with pytest.raises(ValueError, match=r"x0\[0\].*antipodal"):
+        fleet.simulate(S2, [far], x0, np.zeros((2, 3)), **kw)

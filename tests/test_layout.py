@@ -85,3 +85,73 @@ def test_notebook_code_cells_are_short(path):
         if cell["cell_type"] != "code" or "parameters" in cell["metadata"].get("tags", []):
             continue
         assert len("".join(cell["source"]).splitlines()) <= 25, "".join(cell["source"])[:200]
+
+
+def public_definitions(path: Path):
+    """The public definitions of a module: its functions and classes, and the methods of its classes,
+    whose names do not start with _ (with the docstring of each)."""
+    tree = ast.parse(path.read_text())
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)) and not node.name.startswith("_"):
+            yield node.name, ast.get_docstring(node) or ""
+            if isinstance(node, ast.ClassDef):
+                for m in node.body:
+                    if isinstance(m, ast.FunctionDef) and not m.name.startswith("_"):
+                        yield f"{node.name}.{m.name}", ast.get_docstring(m) or ""
+
+
+def test_at_least_half_the_public_definitions_have_an_example():
+    """ModernRobotics gives every function an example; here at least half of varp's public functions,
+    classes and methods have one (`make test` runs them as doctests: --doctest-modules varp)."""
+    defs = [(p, name, ">>>" in doc) for p in MODULES for name, doc in public_definitions(p)]
+    with_example = sum(has for _, _, has in defs)
+    assert len(defs) > 300, "the count reads the package"
+    assert with_example >= 0.5 * len(defs), \
+        f"{with_example} of {len(defs)} public definitions have a >>> example, fewer than half"
+
+
+def private_imports(path: Path) -> list[str]:
+    """The private names (one leading _) a module of varp takes from another: imported by name
+    (`from .compiled import _integrate`), or read off an imported module (`compiled._kelly_stage`)."""
+    tree = ast.parse(path.read_text())
+    found, modules = [], set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module != "__future__":
+            for a in node.names:
+                if a.name.startswith("_") and not a.name.startswith("__"):
+                    found.append(f"from {'.' * node.level}{node.module or ''} import {a.name}")
+                modules.add(a.asname or a.name)
+        elif isinstance(node, ast.Import):
+            modules.update((a.asname or a.name).split(".")[0] for a in node.names)
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id in modules
+                and node.attr.startswith("_") and not node.attr.startswith("__")):
+            found.append(f"{node.value.id}.{node.attr}")
+    return found
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_no_module_imports_another_modules_private_name(path):
+    assert private_imports(path) == []
+
+
+def test_the_private_import_check_finds_both_forms(tmp_path):
+    f = tmp_path / "m.py"
+    f.write_text("from .compiled import _integrate, simulate\nfrom . import compiled as C\nC._step(1)\nC.run()\n")
+    assert private_imports(f) == ["from .compiled import _integrate", "C._step"]
+
+
+BEYOND = re.findall(r"^    (\S.*?\S)\s{2,}(varp\.[\w.]+)$", varp.__doc__.split("Beyond the paper's equations")[1], flags=re.M)
+
+
+@pytest.mark.parametrize("label, name", BEYOND)
+def test_every_name_beyond_the_paper_in_the_index_exists(label, name):
+    assert resolve(name).__doc__
+
+
+def test_the_package_index_lists_every_folder_and_shared_module():
+    listed = set(re.findall(r"^    ([\w]+(?:/|\.py))\s", varp.__doc__, flags=re.M))
+    folders = {p.name + "/" for p in (ROOT / "varp").iterdir() if (p / "__init__.py").is_file()}
+    modules = {p.name for p in (ROOT / "varp").glob("*.py") if p.name != "__init__.py"}
+    assert folders | modules <= listed, f"not in varp's index: {sorted((folders | modules) - listed)}"
+    assert len(BEYOND) >= 5

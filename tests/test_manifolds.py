@@ -224,3 +224,45 @@ def test_the_float_checks_of_a_few_points_accept_and_refuse_as_the_array_checks(
         S.log(np.array([1.0, 0.0, 0.0]), np.array([[0.0, 1.0, 0.0], [0.0, 1.001, 0.0]]))
     with pytest.raises(ValueError, match="exp: v .*not tangent"):
         S.exp(np.array([1.0, 0.0, 0.0]), np.array([1e-3, 1.0, 0.0]))
+
+
+# --- the checked faces and the batch kernels -------------------------------------------------------------
+
+def _batches(M, rng):
+    """A batch of points, tangents at them and nearby points on M (shapes (40, k))."""
+    from varp.manifolds import SO3
+    if isinstance(M, SO3):
+        from varp.manifolds.so3 import hat
+        I = np.eye(3).ravel()
+        x = np.array([M.exp(I, hat(w).ravel()) for w in rng.normal(size=(40, 3))])
+        v = np.array([M.project(xi, rng.normal(size=9)) for xi in x])
+        return x, v, M.exp_kernel(x, 0.3 * v)
+    if isinstance(M, Sphere):
+        x = random_points(40)
+        v = random_tangents(x, 0.5)
+        return x, v, M.exp(x, 0.7 * v)
+    x = rng.normal(size=(40, M.ambient_dim))
+    return x, rng.normal(size=x.shape), rng.normal(size=x.shape)
+
+
+@pytest.mark.parametrize("name", ["Sphere(2)", "Euclidean(2)", "SO3()"])
+def test_each_face_is_its_kernel_after_the_checks_bit_for_bit(name):
+    from varp.manifolds import SO3
+    M = {"Sphere(2)": S2, "Euclidean(2)": Euclidean(2), "SO3()": SO3()}[name]
+    x, v, y = _batches(M, np.random.default_rng(11))
+    np.testing.assert_array_equal(M.exp(x, v), M.exp_kernel(x, v))
+    np.testing.assert_array_equal(M.log(x, y), M.log_kernel(x, y))
+    np.testing.assert_array_equal(M.dist(x, y), M.dist_kernel(x, y))
+    np.testing.assert_array_equal(M.transport(x, y, v), M.transport_kernel(x, y, v))
+    # a batch of kernels is its points one by one
+    np.testing.assert_array_equal(M.log_kernel(x, y)[7], M.log_kernel(x[7], y[7]))
+
+
+def test_the_kernels_do_not_check_and_the_faces_do():
+    x = np.array([1.0, 0.0, 0.0])
+    off = np.array([0.0, 2.0, 0.0])                     # not on the sphere
+    assert np.isfinite(S2.log_kernel(x, off)).all()
+    with pytest.raises(ValueError, match="not on the sphere"):
+        S2.log(x, off)
+    with pytest.raises(ValueError, match="antipodal"):
+        S2.transport(x, -x, np.array([0.0, 1.0, 0.0]))

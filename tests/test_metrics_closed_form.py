@@ -23,7 +23,7 @@ from varp.mvarp.setups import sphere_setup
 from varp.paths import SETTINGS
 from varp.potentials import Source
 from varp.swarm import metrics as wm
-from varp.swarm import report as swarm_report
+from varp.studies import swarm_scans
 from varp.swarm.model import SwarmRun, angular_momentum, h_stable, polarisation
 from varp.swarm.setups import load_experiments, regime_limits
 from varp.tables import read_settings
@@ -1169,7 +1169,7 @@ def test_phase_diagram_marks_h_stability_by_the_model_criterion():
     """Every cell of the diagram is marked by `h_stable` (C l^2 > 1): C = 4, l = 0.4 has C l = 1.6 > 1
     but C l^2 = 0.64 < 1, catastrophic (D'Orsogna et al.)."""
     exp = dict(load_experiments()["phase_diagram"], C=(0.5, 8.0), l=(0.25, 0.4))
-    table, _ = swarm_report.phase_diagram(exp, regime_limits(), cells=2, N=8, steps=4, seeds=[1], workers=1)
+    table, _ = swarm_scans.phase_diagram(exp, regime_limits(), cells=2, N=8, steps=4, seeds=[1], workers=1)
     assert table[["C", "l"]].values.tolist() == [[0.5, 0.25], [8.0, 0.25], [0.5, 0.4], [8.0, 0.4]]
     assert table["h_stable"].tolist() == [h_stable(C, l) for C, l in zip(table["C"], table["l"])]
     assert table["h_stable"].tolist() == [False, False, False, True]

@@ -16,6 +16,7 @@ from matplotlib.figure import Figure
 
 from varp import swarm
 from varp.potentials import Source, gradient, profile_slope
+from varp.studies import swarm_scans
 from varp.swarm import compiled, figures, metrics, model, report, setups
 
 POT = dict(Ca=0.5, la=2.0, Cr=1.0, lr=0.5)  # Levine's potential: C = 2, l = 0.25
@@ -137,7 +138,7 @@ def test_numba_and_disable_jit_give_the_same_numbers(tmp_path):
         from varp.swarm import compiled
         x0, v0 = swarm.random_initial_conditions(9, seed=4, box=3.0)
         run = swarm.simulate(x0, v0, 40, 0.05, alpha=1.0, beta=0.5, Ca=0.5, la=2.0, Cr=1.0, lr=0.5)
-        np.savez(sys.argv[1], x=run.x, v=run.v, jit=compiled._integrate.__class__.__name__)
+        np.savez(sys.argv[1], x=run.x, v=run.v, jit=compiled.integrate.__class__.__name__)
     """)
     out = tmp_path / "nojit.npz"
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
@@ -146,7 +147,7 @@ def test_numba_and_disable_jit_give_the_same_numbers(tmp_path):
     assert str(plain["jit"]) == "function"  # really the Python function, not a compiled dispatcher
     x0, v0 = swarm.random_initial_conditions(9, seed=4, box=3.0)
     run = swarm.simulate(x0, v0, 40, 0.05, alpha=1.0, beta=0.5, **POT)
-    assert compiled._integrate.__class__.__name__ != "function"
+    assert compiled.integrate.__class__.__name__ != "function"
     np.testing.assert_allclose(run.x, plain["x"], rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(run.v, plain["v"], rtol=1e-12, atol=1e-12)
 
@@ -214,16 +215,16 @@ def test_experiment_table_loads_and_every_row_runs_briefly():
     levine = (mill["alpha"], mill["beta"], mill["Ca"], mill["la"], mill["C"], mill["l"])
     assert levine == (1, 0.5, 0.5, 2, 2, 0.25)
     assert mill["N"] >= 200
-    run = report.run_experiment(mill, N=20, steps=20)
+    run = swarm_scans.run_experiment(mill, N=20, steps=20)
     assert run.x.shape[1] == 20 and run.params["Cr"] == 1.0 and run.params["lr"] == 0.5
-    table, _ = report.phase_diagram(exps["phase_diagram"], LIMITS, cells=3, N=8, steps=10, seeds=[1], workers=1)
+    table, _ = swarm_scans.phase_diagram(exps["phase_diagram"], LIMITS, cells=3, N=8, steps=10, seeds=[1], workers=1)
     assert list(table.columns[:5]) == ["C", "l", "C_l2", "h_stable", "regime"] and len(table) == 9
     assert set(table["regime"]) <= set(metrics.REGIMES)
     np.testing.assert_allclose(sorted(set(table["C"])), np.geomspace(0.1, 1000.0, 3))
-    sizes = report.size_scan(exps["hstab_C32"], LIMITS, N_values=[10, 20], seeds=[1, 2], steps=10, workers=1)
+    sizes = swarm_scans.size_scan(exps["hstab_C32"], LIMITS, N_values=[10, 20], seeds=[1, 2], steps=10, workers=1)
     assert list(sizes["N"]) == [10, 10, 20, 20] and list(sizes["seed"]) == [1, 2, 1, 2]
     with pytest.raises(ValueError, match="several"):
-        report.run_experiment(exps["phase_diagram"])
+        swarm_scans.run_experiment(exps["phase_diagram"])
 
 
 def test_malformed_table_names_file_row_and_column(tmp_path):
@@ -241,18 +242,18 @@ def test_plots_return_figures():
     x0, v0 = swarm.random_initial_conditions(15, seed=2, drift=(1.0, 0.0))
     run = swarm.simulate(x0, v0, 20, 0.05, record_every=5, alpha=1.0, beta=0.5, **POT)
     exps = setups.load_experiments(REPO / "data" / "swarm_experiments.csv")
-    table, _ = report.phase_diagram(exps["phase_diagram"], LIMITS, cells=3, N=8, steps=5, seeds=[1, 2, 3], workers=1)
+    table, _ = swarm_scans.phase_diagram(exps["phase_diagram"], LIMITS, cells=3, N=8, steps=5, seeds=[1, 2, 3], workers=1)
     scans = []
     for name in ("hstab_collapse", "hstab_C32"):
-        t = report.size_scan(exps[name], LIMITS, N_values=[10, 20], seeds=[1, 2], steps=5, workers=1)
+        t = swarm_scans.size_scan(exps[name], LIMITS, N_values=[10, 20], seeds=[1, 2], steps=5, workers=1)
         t.insert(0, "cell", name)
         t["C"], t["l"] = exps[name]["C"], exps[name]["l"]
         t["C_l2"] = t["C"] * t["l"] ** 2
         scans.append(t)
     scan = pd.concat(scans, ignore_index=True)
     fits = pd.DataFrame({n: metrics.scaling_metrics(t) for n, t in scan.groupby("cell")}).T
-    mill = report.size_scan(exps["mill_scaling"], LIMITS, N_values=[10, 20], seeds=[1, 2], steps=5, workers=1)
-    ring = report.ring_theory(exps["mill_scaling"], [10, 200])
+    mill = swarm_scans.size_scan(exps["mill_scaling"], LIMITS, N_values=[10, 20], seeds=[1, 2], steps=5, workers=1)
+    ring = swarm_scans.ring_theory(exps["mill_scaling"], [10, 200])
     figs = [figures.snapshots(run), figures.snapshots(run, times=[0.0, 1.0]),
             figures.order_parameters({"a": run, "b": run}), figures.phase_diagram(table),
             figures.h_stability(scan, fits), figures.mill_scaling(mill, ring)]
@@ -399,20 +400,40 @@ def test_a_scan_reads_a_longer_run_of_the_same_start_bit_for_bit():
     long_job = setups.experiment_job(dict(exp, steps=100), N=20, seed=1)
     long_run = model.simulate(**long_job)
     job = setups.experiment_job(exp, N=20, seed=1)
-    head = report.head_of((long_job, long_run), job)
+    head = swarm_scans.head_of((long_job, long_run), job)
     fresh = model.simulate(**job)
     assert np.array_equal(head.x, fresh.x) and np.array_equal(head.v, fresh.v) and np.array_equal(head.t, fresh.t)
-    assert report.head_of((job, fresh), long_job) is None                       # shorter: not enough steps
-    assert report.head_of((long_job, long_run), dict(job, h=0.04)) is None
-    assert report.head_of((long_job, long_run), setups.experiment_job(exp, N=20, seed=2)) is None
-    assert report.head_of((long_job, long_run), dict(job, steps=30)) is None     # between two frames
+    assert swarm_scans.head_of((job, fresh), long_job) is None                       # shorter: not enough steps
+    assert swarm_scans.head_of((long_job, long_run), dict(job, h=0.04)) is None
+    assert swarm_scans.head_of((long_job, long_run), setups.experiment_job(exp, N=20, seed=2)) is None
+    assert swarm_scans.head_of((long_job, long_run), dict(job, steps=30)) is None     # between two frames
     known = [(long_job, long_run)]
-    with_known = report.size_scan(exp, LIMITS, N_values=[20], seeds=[1, 2], known=known, workers=2)
-    assert with_known.equals(report.size_scan(exp, LIMITS, N_values=[20], seeds=[1, 2], workers=1))
+    with_known = swarm_scans.size_scan(exp, LIMITS, N_values=[20], seeds=[1, 2], known=known, workers=2)
+    assert with_known.equals(swarm_scans.size_scan(exp, LIMITS, N_values=[20], seeds=[1, 2], workers=1))
 
 
 def test_scans_on_threads_return_in_the_order_of_the_jobs():
     exp = dict(setups.load_experiments(REPO / "data" / "swarm_experiments.csv")["hstab_levine"], steps=10)
     jobs = [setups.experiment_job(exp, N=N, seed=s) for N in (10, 30, 20) for s in (1, 2)]
-    assert report.run_scans(jobs, LIMITS, workers=2) == report.run_scans(jobs, LIMITS, workers=1)
-    assert report.run_scans(jobs, LIMITS, workers=2) == [report._scanned(j, LIMITS) for j in jobs]
+    assert swarm_scans.run_scans(jobs, LIMITS, workers=2) == swarm_scans.run_scans(jobs, LIMITS, workers=1)
+    assert swarm_scans.run_scans(jobs, LIMITS, workers=2) == [swarm_scans.scanned(j, LIMITS) for j in jobs]
+
+
+# --- the compiled loop against the numpy reference of eqs 1-2 (varp.swarm.model) ----------------------
+
+def test_the_compiled_pair_loops_are_the_reference_forces_to_rounding():
+    x0, _ = swarm.random_initial_conditions(25, seed=3, box=4.0)
+    terms = model.slope_terms(0.5, 2.0, 1.0, 0.5)
+    ref = model.reference_forces(x0, *terms)
+    np.testing.assert_allclose(model.potential_forces(x0, **POT), ref, rtol=1e-12, atol=1e-13)
+    np.testing.assert_allclose(model.potential_forces(x0, **POT, cutoff=100.0), ref, rtol=1e-12, atol=1e-13)
+
+
+def test_the_compiled_simulate_is_the_reference_simulate_to_rounding():
+    x0, v0 = swarm.random_initial_conditions(12, seed=5, box=3.0)
+    a = model.reference_simulate(x0, v0, 200, 0.05, **swarm.LEVINE)
+    b = swarm.simulate(x0, v0, 200, 0.05, **swarm.LEVINE)
+    np.testing.assert_allclose(b.x, a.x, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(b.v, a.v, rtol=0, atol=1e-9)
+    assert list(b.table().columns) == ["step", "t", "agent", "x1", "x2", "v1", "v2"]
+    np.testing.assert_array_equal(b.table()[["x1", "x2"]].to_numpy().reshape(b.x.shape), b.x)

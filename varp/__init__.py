@@ -13,19 +13,29 @@ The package has one folder per part of the paper, each with the same rooms:
 
     swarm/       section 2.1, eqs 1-2: the Levine-Rappel-Cohen swarm (notebook 01)
     kelly/       section 3, eqs 3-32: the Kelly robot and its fan-thrust law (notebooks 02-03)
-    manifolds/   section 4.1: the manifold protocol, `Sphere(n)` (eq 53), `Euclidean(n)`
+    manifolds/   section 4.1: the manifold protocol (checked faces and batch kernels), `Sphere(n)`
+                 (eq 53), `Euclidean(n)`, `SO3()` (the rotations)
     mvarp/       sections 4.2-4.4, eqs 36-53: M-VARP and the S^2 experiments (notebook 04)
+    attitude/    beyond the paper: M-VARP on SO(3), a spacecraft's attitude slews with a boresight
+                 cone to keep out of (notebook 09)
     studies/     beyond the paper: integrators (notebook 05), maps (notebook 06), the support of
-                 every claim over what the paper leaves unstated (notebook 07)
+                 every claim over what the paper leaves unstated (notebook 07), other potential
+                 profiles (notebook 07), the energy balance of eq 43 (notebook 09)
     fleets/      beyond the paper: fleets under section 2.2's multi-vehicle rule (notebook 08); the
                  models are kelly/fleet.py and mvarp/fleet.py
     explorers/   for teachers: sliders that re-run an experiment of notebooks 03-04 with other values
                  (no model of its own: the set-ups and compiled runs of kelly/ and mvarp/)
+    web/         the web edition (`make html`): pages of the notebooks, the gallery of Figures 2-20,
+                 the claims and the tables, and its browser check (`make test-html`)
 
 and, shared by all of them:
 
-    potentials.py  the exponential attraction-repulsion profile of eqs 2, 4, 40, and `Source`
+    potentials.py  the exponential attraction-repulsion profile of eqs 2, 4, 40, `Source`, and the
+                   profile's slope dV/dd, written once (`slope`, `slopes`) for every model and loop
+    trajectory.py  measures of a run that every part uses: arrival, turns, distance to a line, ...
     claims.py      the paper's claims as computed verdicts, and the report base class
+    reports.py     what the notebooks share of their reports: claims tables, support, summaries
+    results.py     the README's results section, judged on fresh runs (`python -m varp.results`)
     tables.py      data/ tables with their provenance columns, and overrides
     batch.py       where runs go: chunks, the process pool, threads, Dask, progress bars
     io.py          atomic output of figures and tables
@@ -36,6 +46,7 @@ and, shared by all of them:
     warm.py        the numba loops several notebooks share, compiled once before make figures runs them
     parameters.py  a notebook's papermill parameters checked by name (a misspelt one is refused)
     uv_install.py  make setup's installer: uv, given the package index settings pip has
+    __main__.py    `python -m varp split|ids`: the experiment tables split row by row for make
 
 Equation index: where each equation of the paper that the code implements lives.
 
@@ -44,16 +55,30 @@ Equation index: where each equation of the paper that the code implements lives.
     eq 4        varp.potentials.potential
     eq 5        varp.kelly.model.plant_rates
     eq 7        varp.potentials.gradient
+    eq 7        varp.potentials.slopes
     eq 20-21    varp.kelly.model.thrusts_from_gradient
     eq 22-23    varp.kelly.model.fan_thrusts
     eq 29-32    varp.kelly.model.simulate
     eq 33       varp.manifolds.base.Manifold.log
     eq 40       varp.mvarp.model.potential
     eq 42       varp.mvarp.model.control_field
+    eq 42       varp.mvarp.model.ControlField
+    eq 43       varp.studies.energy.power
+    eq 52       varp.mvarp.model.euler_step
     eq 52       varp.mvarp.model.simulate
     eq 53       varp.manifolds.sphere.Sphere    (twins: varp.manifolds.compiled)
 
     section 2.2's multi-vehicle rule (eq 3)   varp.kelly.fleet.simulate, varp.mvarp.fleet.simulate
+
+Beyond the paper's equations: what the code adds, and where it lives.
+
+    SO(3) exp, log, transport       varp.manifolds.so3.SO3
+    SO(3) hat, vee, Rodrigues       varp.manifolds.so3.expm_so3
+    boresight cone potential        varp.attitude.model.BoresightCone
+    energy balance of eq 43         varp.studies.energy.symbolic_balance
+    energy split of eq 52's step    varp.studies.energy.euler_energy_split
+    geodesic Heun step              varp.mvarp.model.heun_step
+    other potential profiles        varp.potentials.shape_slope
 """
 
 __version__ = "0.2.0"

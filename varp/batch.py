@@ -73,7 +73,15 @@ def _shutdown_pools():
 
 def show_progress(progress=None) -> bool:
     """Whether a progress bar is shown: `progress` if given, else on a terminal or in a Jupyter
-    kernel, never when the environment variable VARP_BATCH is set (make test, make figures)."""
+    kernel, never when the environment variable VARP_BATCH is set (make test, make figures).
+
+    >>> show_progress(False)
+    False
+    >>> show_progress("yes")
+    Traceback (most recent call last):
+    ...
+    ValueError: progress must be None, True or False, got 'yes'
+    """
     if progress is not None:
         if not isinstance(progress, bool):
             raise ValueError(f"progress must be None, True or False, got {progress!r}")
@@ -92,14 +100,26 @@ def show_progress(progress=None) -> bool:
 
 def check_scheduler(scheduler):
     """A Dask scheduler's address as a notebook's `scheduler` parameter takes it: None (run here) or
-    text such as "tcp://10.0.0.5:8786", checked before anything runs."""
+    text such as "tcp://10.0.0.5:8786", checked before anything runs.
+
+    >>> check_scheduler("tcp://10.0.0.5:8786")
+    'tcp://10.0.0.5:8786'
+    >>> check_scheduler("")
+    Traceback (most recent call last):
+    ...
+    ValueError: scheduler must be the address of a Dask scheduler (text) or None, got ''
+    """
     if scheduler is not None and (not isinstance(scheduler, str) or not scheduler.strip()):
         raise ValueError(f"scheduler must be the address of a Dask scheduler (text) or None, got {scheduler!r}")
     return scheduler
 
 
 def dask_client(scheduler):
-    """None for no scheduler, else a `dask.distributed.Client` of the scheduler at that address."""
+    """None for no scheduler, else a `dask.distributed.Client` of the scheduler at that address.
+
+    >>> print(dask_client(None))
+    None
+    """
     if check_scheduler(scheduler) is None:
         return None
     from distributed import Client
@@ -116,6 +136,9 @@ def map_tasks(fn, tasks: list, *, client=None, workers: int = 2, progress: bool 
     the progress bar (trajectories per chunk, say). `threads` runs the local workers as threads of
     this process instead: for a compiled loop that releases the GIL (`nogil=True`), which then
     needs no worker to start, import varp and load numba's cache (some 3 s of CPU each).
+
+    >>> map_tasks(pow, [(2, 3), (3, 2)], workers=1, progress=False)
+    [8, 9]
     """
     workers = positive_int("workers", workers)
     if client is not None and not callable(getattr(client, "submit", None)):
@@ -177,6 +200,11 @@ def run_chunks(chunk_fn, per_trajectory: tuple, shared: tuple, warm: tuple, *, c
     compiles (or loads its cache) once, before the threads (or a Dask cluster's workers) call it.
     Locally the chunks run on `workers` threads (the compiled chunks release the GIL); on a Dask
     client, on its workers.
+
+    >>> scaled = lambda x, s: (x * s)[:, None]          # one summary row per trajectory
+    >>> run_chunks(scaled, (np.arange(5.0),), (10.0,), (np.zeros(1), 10.0), client=None, workers=1,
+    ...            chunk_size=2, progress=False, label="test").ravel().tolist()
+    [0.0, 10.0, 20.0, 30.0, 40.0]
     """
     n = per_trajectory[0].shape[0]
     if chunk_size is None:
@@ -206,6 +234,9 @@ def run_threads(fn, jobs, workers: int = 2) -> list:
     For compiled kernels that release the GIL (`nogil=True`), threads share the work without the
     cost of starting processes; each run is independent and deterministic, so the results do not
     depend on `workers`.
+
+    >>> run_threads(lambda a, b: a + b, [{"a": 1, "b": 2}, {"a": 3, "b": 4}])
+    [3, 7]
     """
     jobs = list(jobs)
     workers = positive_int("workers", workers)
@@ -220,7 +251,16 @@ def run_threads(fn, jobs, workers: int = 2) -> list:
 # --------------------------------------------------------------------------------------------------
 
 def check_vary(vary, allowed: tuple, model: str) -> tuple[dict, int]:
-    """The varied columns as equal-length 1-D float arrays (scalars broadcast), and their length."""
+    """The varied columns as equal-length 1-D float arrays (scalars broadcast), and their length.
+
+    >>> vary, n = check_vary({"alpha": [1, 2, 3], "h": 0.1}, ("alpha", "h"), "Kelly")
+    >>> {name: arr.tolist() for name, arr in vary.items()}, n
+    ({'alpha': [1.0, 2.0, 3.0], 'h': [0.1, 0.1, 0.1]}, 3)
+    >>> check_vary({"beta": [1]}, ("alpha", "h"), "Kelly")
+    Traceback (most recent call last):
+    ...
+    ValueError: vary: 'beta' is not a column a Kelly batch can vary; known: alpha, h
+    """
     if vary is None:
         return {}, 1
     if not isinstance(vary, dict):
@@ -252,6 +292,15 @@ def check_vary(vary, allowed: tuple, model: str) -> tuple[dict, int]:
 
 def check_run_options(stop_on, workers, chunk_size, client, progress, arrival_radius,
                        collision_radius) -> tuple:
+    """The run options of a batch, checked: (stop_on as a tuple, workers, chunk_size, the two radii).
+
+    >>> check_run_options("reached", 2, None, None, False, 0.1, 0.05)
+    (('reached',), 2, None, 0.1, 0.05)
+    >>> check_run_options("stopped", 2, None, None, False, 0.1, 0.05)
+    Traceback (most recent call last):
+    ...
+    ValueError: stop_on: unknown outcome 'stopped'; a trajectory can stop when 'reached' or 'collided'
+    """
     if isinstance(stop_on, str):
         stop_on = (stop_on,)
     try:
@@ -274,36 +323,74 @@ def check_run_options(stop_on, workers, chunk_size, client, progress, arrival_ra
 
 
 def column(vary: dict, name: str, default: float, n: int) -> np.ndarray:
+    """The column `name` of `vary`, or `default` repeated n times where it is not varied.
+
+    >>> column({"alpha": np.array([1.0, 2.0])}, "h", 0.01, 2).tolist()
+    [0.01, 0.01]
+    """
     return vary[name] if name in vary else np.full(n, float(default))
 
 
 def check_batch_memory(n: int, sources: int, columns: int) -> None:
     """Refuse a batch of n trajectories whose per-trajectory arrays (source tables of `columns` numbers
-    per source, initial states, summaries and the result table) would not fit in memory."""
+    per source, initial states, summaries and the result table) would not fit in memory.
+
+    >>> from unittest import mock
+    >>> with mock.patch.dict(os.environ, {"VARP_MEMORY_LIMIT": "1G"}):
+    ...     check_batch_memory(10 ** 9, 3, 8)
+    Traceback (most recent call last):
+    ...
+    ValueError: trajectories = 1000000000 would need 1.28 TiB for their source tables, states and summary rows, more than the limit of 1 GiB (VARP_MEMORY_LIMIT)
+    """
     check_memory("trajectories", n, n * (sources * columns + 64) * 8 * 2,
                  "their source tables, states and summary rows")
 
 
-def target_terms(vary: dict, target, n: int, where: str, inverse: bool = False):
+def target_terms(vary: dict, target, n: int, where: str):
     """The target's slope coefficients (k_a, l_a, k_r, l_r) per trajectory (`potentials.slope_columns`),
-    from its columns Ca_T, la_T, Cr_T, lr_T where `vary` changes them, checked as a `Source` is."""
+    from its columns Ca_T, la_T, Cr_T, lr_T where `vary` changes them, checked as a `Source` is.
+
+    >>> from varp.potentials import Source
+    >>> target = Source((0.0, 0.0), Ca=1.0, la=2.0)
+    >>> [c.tolist() for c in target_terms({"Ca_T": np.array([1.0, 4.0])}, target, 2, "fig08")]
+    [[0.5, 2.0], [2.0, 2.0], [0.0, 0.0], [1.0, 1.0]]
+    """
     Ca, la, Cr, lr = (column(vary, f"{c}_T", getattr(target, c), n) for c in ("Ca", "la", "Cr", "lr"))
     check_magnitudes(Ca, la, Cr, lr, names=("Ca_T", "la_T", "Cr_T", "lr_T"), where=f"{where}: ")
-    return slope_columns(Ca, la, Cr, lr, inverse)
+    return slope_columns(Ca, la, Cr, lr)
 
 
 def frame(vary: dict, n: int):
+    """The varied columns as a table of n rows, the first columns of a batch's result.
+
+    >>> frame({"alpha": np.array([1.0, 2.0])}, 2)
+       alpha
+    0    1.0
+    1    2.0
+    """
     return pd.DataFrame({name: arr for name, arr in vary.items()}, index=pd.RangeIndex(n))
 
 
 def first_event(arrival, collision) -> np.ndarray:
-    """The first event of each trajectory: collided (ties included), reached, or timed_out."""
+    """The first event of each trajectory: collided (ties included), reached, or timed_out.
+
+    >>> first_event(np.array([5, -1, 3, -1]), np.array([5, 4, -1, -1])).tolist()
+    ['collided', 'collided', 'reached', 'timed_out']
+    """
     collided = (collision >= 0) & ((arrival < 0) | (collision <= arrival))
     reached = (arrival >= 0) & ~collided
     return np.where(collided, "collided", np.where(reached, "reached", "timed_out")).astype(object)
 
 
 def raise_non_finite(model: str, summary: np.ndarray, vary: dict, min_col: int, last_col: int):
+    """Raise a ValueError naming the first trajectory whose summary marks it non-finite (NON_FINITE).
+
+    >>> summary = np.array([[0.3, 10.0], [NON_FINITE, 7.0]])      # minimum distance, last step
+    >>> raise_non_finite("Kelly", summary, {"alpha": np.array([1.0, 50.0])}, 0, 1)
+    Traceback (most recent call last):
+    ...
+    ValueError: Kelly: trajectory 1 (alpha=50.0) became non-finite at step 7; the step size h is probably too large (1 trajectories affected)
+    """
     bad = np.flatnonzero(summary[:, min_col] == NON_FINITE)
     if bad.size:
         i = int(bad[0])

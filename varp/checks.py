@@ -23,11 +23,25 @@ class NonFiniteValue(ValueError):
     """A NaN or an infinity where a finite number is needed (a ValueError like every input error).
 
     Simulations catch it inside their step loop to report the step and the state that overflowed.
+
+    >>> try:
+    ...     raise NonFiniteValue("x = nan")
+    ... except ValueError as error:
+    ...     print(type(error).__name__, error)
+    NonFiniteValue x = nan
     """
 
 
 def finite_real(name: str, value) -> float:
-    """Return `value` as a float, or raise if it is not a finite real number."""
+    """Return `value` as a float, or raise if it is not a finite real number.
+
+    >>> finite_real("h", 3)
+    3.0
+    >>> finite_real("h", float("nan"))
+    Traceback (most recent call last):
+    ...
+    ValueError: h must be finite, got nan
+    """
     if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
         raise ValueError(f"{name} must be a finite real number, got {value!r}")
     value = float(value)
@@ -40,7 +54,13 @@ def finite_real(name: str, value) -> float:
 
 
 def positive(name: str, value) -> float:
-    """A finite real number > 0."""
+    """A finite real number > 0.
+
+    >>> positive("h", 0)
+    Traceback (most recent call last):
+    ...
+    ValueError: h must be > 0, got 0.0
+    """
     value = finite_real(name, value)
     if value <= 0.0:
         raise ValueError(f"{name} must be > 0, got {value!r}")
@@ -48,7 +68,11 @@ def positive(name: str, value) -> float:
 
 
 def nonnegative(name: str, value) -> float:
-    """A finite real number >= 0."""
+    """A finite real number >= 0.
+
+    >>> nonnegative("r", 0)
+    0.0
+    """
     value = finite_real(name, value)
     if value < 0.0:
         raise ValueError(f"{name} must be >= 0, got {value!r}")
@@ -56,7 +80,15 @@ def nonnegative(name: str, value) -> float:
 
 
 def positive_int(name: str, value) -> int:
-    """A whole number > 0 (a step count, a particle count)."""
+    """A whole number > 0 (a step count, a particle count).
+
+    >>> positive_int("steps", 10.0)
+    10
+    >>> positive_int("steps", 2.5)
+    Traceback (most recent call last):
+    ...
+    ValueError: steps must be a whole number > 0, got 2.5
+    """
     if isinstance(value, bool) or not isinstance(value, (Integral, np.integer)):
         if isinstance(value, (Real, np.floating)) and float(value).is_integer():
             value = int(value)
@@ -70,7 +102,15 @@ def positive_int(name: str, value) -> int:
 
 
 def finite_vector(name: str, value, dim: int | None = None) -> np.ndarray:
-    """A 1-D array of finite floats, of length `dim` when given."""
+    """A 1-D array of finite floats, of length `dim` when given.
+
+    >>> finite_vector("x0", [1, 2], dim=2)
+    array([1., 2.])
+    >>> finite_vector("x0", [1, 2], dim=3)
+    Traceback (most recent call last):
+    ...
+    ValueError: x0 must have 3 components, got 2: [1, 2]
+    """
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -86,7 +126,15 @@ def finite_vector(name: str, value, dim: int | None = None) -> np.ndarray:
 
 
 def finite_array(name: str, value) -> np.ndarray:
-    """An array (any shape) of finite floats."""
+    """An array (any shape) of finite floats.
+
+    >>> finite_array("grid", [[1, 2], [3, 4]]).shape
+    (2, 2)
+    >>> finite_array("grid", [[1, float("inf")]])
+    Traceback (most recent call last):
+    ...
+    ValueError: grid must be finite, got an array holding inf
+    """
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -107,7 +155,15 @@ def _bounded(name: str, arr: np.ndarray) -> None:
 
 def step_count(duration: float, h: float, name: str) -> int:
     """round(duration / h), the steps of size h covering `duration`; refused past MAX_MAGNITUDE
-    (a step too small for its run), `name` naming the ratio in the message."""
+    (a step too small for its run), `name` naming the ratio in the message.
+
+    >>> step_count(1.0, 0.01, "steps")
+    100
+    >>> step_count(1.0, 1e-200, "steps")
+    Traceback (most recent call last):
+    ...
+    ValueError: steps = 1.0 / 1e-200 = 1e+200 steps is beyond 1e+100
+    """
     ratio = duration / h
     if not ratio <= MAX_MAGNITUDE:
         raise ValueError(f"{name} = {duration!r} / {h!r} = {ratio!r} steps is beyond {MAX_MAGNITUDE:g}")
@@ -115,7 +171,11 @@ def step_count(duration: float, h: float, name: str) -> int:
 
 
 def non_finite_state(model: str, step: int, state: dict) -> ValueError:
-    """The error a simulation raises when its state stops being finite (it does not draw NaNs)."""
+    """The error a simulation raises when its state stops being finite (it does not draw NaNs).
+
+    >>> print(non_finite_state("kelly", 3, {"x": float("nan")}))
+    kelly: the state became non-finite at step 3 (x=nan); the step size h is probably too large for these parameters
+    """
     shown = ", ".join(f"{k}={v!r}" for k, v in state.items())
     return ValueError(f"{model}: the state became non-finite at step {step} ({shown}); "
                       "the step size h is probably too large for these parameters")
@@ -144,7 +204,11 @@ def _parse_bytes(text: str) -> int:
 
 
 def physical_memory() -> int:
-    """This machine's memory in bytes (0 where the system does not say)."""
+    """This machine's memory in bytes (0 where the system does not say).
+
+    >>> physical_memory() > 64 * 1024 ** 2      # more than 64 MiB on any machine that runs the notebooks
+    True
+    """
     try:
         return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
     except (AttributeError, OSError, ValueError):
@@ -153,7 +217,13 @@ def physical_memory() -> int:
 
 def memory_limit() -> int:
     """The most memory one run may ask for: the environment variable VARP_MEMORY_LIMIT (8G, 500M, ...)
-    if set, else MEMORY_FRACTION of this machine's memory (4 GiB where the system does not say)."""
+    if set, else MEMORY_FRACTION of this machine's memory (4 GiB where the system does not say).
+
+    >>> from unittest import mock
+    >>> with mock.patch.dict(os.environ, {"VARP_MEMORY_LIMIT": "500M"}):
+    ...     memory_limit()
+    524288000
+    """
     text = os.environ.get("VARP_MEMORY_LIMIT")
     if text:
         return _parse_bytes(text)
@@ -162,7 +232,11 @@ def memory_limit() -> int:
 
 
 def human_bytes(n: float) -> str:
-    """1536 -> '1.5 KiB'."""
+    """1536 -> '1.5 KiB'.
+
+    >>> human_bytes(1536), human_bytes(100), human_bytes(3 * 1024 ** 3)
+    ('1.5 KiB', '100 B', '3 GiB')
+    """
     n = float(min(n, 1e300))
     for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
         if abs(n) < 1024 or unit == "PiB":
@@ -186,7 +260,13 @@ def check_memory(name: str, value, nbytes: float, what: str) -> None:
 
 def check_stable_step(name: str, h: float, limit: float, scheme: str, rule: str) -> None:
     """Refuse a step h at or beyond an explicit scheme's stability limit for the friction term alone:
-    beyond it the velocity grows every step whatever the potential does."""
+    beyond it the velocity grows every step whatever the potential does.
+
+    >>> check_stable_step("h", 0.5, 0.4, "forward Euler", "2 / gamma")
+    Traceback (most recent call last):
+    ...
+    ValueError: h = 0.5 is at or beyond the stability limit of forward Euler: the friction term alone makes the velocity grow unless h < 2 / gamma: 0.4
+    """
     if h >= limit:
         raise ValueError(f"{name} = {h!r} is at or beyond the stability limit of {scheme}: the friction "
                          f"term alone makes the velocity grow unless {name} < {rule}: {limit:.4g}")
@@ -197,14 +277,28 @@ def check_stable_step(name: str, h: float, limit: float, scheme: str, rule: str)
 # --------------------------------------------------------------------------------------------------
 
 def flag(name: str, value) -> bool:
-    """True or False, nothing else (papermill passes booleans as booleans)."""
+    """True or False, nothing else (papermill passes booleans as booleans).
+
+    >>> flag("progress", "yes")
+    Traceback (most recent call last):
+    ...
+    ValueError: progress must be True or False, got 'yes'
+    """
     if not isinstance(value, (bool, np.bool_)):
         raise ValueError(f"{name} must be True or False, got {value!r}")
     return bool(value)
 
 
 def whole_number(name: str, value, minimum: int = 0) -> int:
-    """A whole number >= minimum."""
+    """A whole number >= minimum.
+
+    >>> whole_number("seed", 3.0)
+    3
+    >>> whole_number("n", 0, minimum=1)
+    Traceback (most recent call last):
+    ...
+    ValueError: n must be a whole number >= 1 (and at most 1e+100), got 0
+    """
     if isinstance(value, bool) or not isinstance(value, (Integral, np.integer, Real, np.floating)):
         raise ValueError(f"{name} must be a whole number >= {minimum}, got {value!r}")
     if isinstance(value, (Real, np.floating)) and not (math.isfinite(value) and float(value).is_integer()):
@@ -215,21 +309,37 @@ def whole_number(name: str, value, minimum: int = 0) -> int:
 
 
 def choice(name: str, value, choices: tuple):
-    """One of `choices`."""
+    """One of `choices`.
+
+    >>> choice("method", "heun", ("euler", "rk4"))
+    Traceback (most recent call last):
+    ...
+    ValueError: method must be one of ('euler', 'rk4'), got 'heun'
+    """
     if isinstance(value, (list, dict)) or value not in choices:
         raise ValueError(f"{name} must be one of {choices}, got {value!r}")
     return value
 
 
 def positive_list(name: str, value) -> list:
-    """A non-empty list of finite numbers > 0 (step sizes, say)."""
+    """A non-empty list of finite numbers > 0 (step sizes, say).
+
+    >>> positive_list("hs", [0.1, 1])
+    [0.1, 1.0]
+    """
     if not isinstance(value, (list, tuple)) or not value:
         raise ValueError(f"{name} must be a non-empty list of numbers > 0, got {value!r}")
     return [positive(f"{name}[{k}]", v) for k, v in enumerate(value)]
 
 
 def names_in(name: str, value, known) -> list:
-    """A non-empty list of names, each one of `known`."""
+    """A non-empty list of names, each one of `known`.
+
+    >>> names_in("parts", ["moon"], ("kelly", "sphere"))
+    Traceback (most recent call last):
+    ...
+    ValueError: parts[0] = 'moon' is not one of kelly, sphere
+    """
     if not isinstance(value, (list, tuple)) or not value:
         raise ValueError(f"{name} must be a non-empty list of names, got {value!r}")
     for k, v in enumerate(value):
@@ -239,7 +349,11 @@ def names_in(name: str, value, known) -> list:
 
 
 def folder(name: str, value):
-    """None, or a folder path given as text."""
+    """None, or a folder path given as text.
+
+    >>> folder("out", None), folder("out", "build/out")
+    (None, 'build/out')
+    """
     if value is None:
         return None
     if not isinstance(value, (str, os.PathLike)) or not str(value).strip():

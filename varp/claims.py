@@ -135,7 +135,11 @@ KIND_FALLBACK = {"fleet": ("kelly", "swarm"), "sphere_fleet": ("sphere",)}
 
 def kind_of(kinds: dict, name: str, model: str) -> dict:
     """The definition of kind `name` for `model`: its own, else that of a model it borrows from
-    (`KIND_FALLBACK`), else the one for every model."""
+    (`KIND_FALLBACK`), else the one for every model.
+
+    >>> kind_of(read_kinds(), "reaches", "fleet")["threshold"]       # a fleet reaches as a Kelly robot
+    0.5
+    """
     for key in [(name, model), *((name, m) for m in KIND_FALLBACK.get(model, ())), (name, "all")]:
         if key in kinds:
             return kinds[key]
@@ -188,12 +192,20 @@ def read_claims(path, model: str, kinds: dict | None = None) -> list[dict]:
 
 
 def claims_for(claims: list[dict], experiment: str) -> list[dict]:
-    """The claims about one experiment."""
+    """The claims about one experiment.
+
+    >>> claims_for([dict(experiment="a"), dict(experiment="b")], "b")
+    [{'experiment': 'b'}]
+    """
     return [c for c in claims if c["experiment"] == experiment]
 
 
 def references(claims: list[dict]) -> set:
-    """The other experiments these claims compare against."""
+    """The other experiments these claims compare against.
+
+    >>> references([dict(reference=""), dict(reference="fig08a")])
+    {'fig08a'}
+    """
     return {c["reference"] for c in claims if c["reference"]}
 
 
@@ -221,7 +233,11 @@ def _measurements(c: dict) -> list[dict]:
 
 
 def sig(x, digits: int = 4):
-    """Round to `digits` significant figures, so printed numbers do not depend on a CPU's last bits."""
+    """Round to `digits` significant figures, so printed numbers do not depend on a CPU's last bits.
+
+    >>> sig(0.123456), sig(98765.4), sig(0.0)
+    (0.1235, 98770.0, 0.0)
+    """
     if isinstance(x, bool) or x is None:
         return x
     x = float(x)
@@ -235,6 +251,9 @@ def shown(x):
 
     Three figures keep printed tables independent of a CPU's last bits; values that small (a closest
     approach of micrometres) are noise in the last bits of a long run, not information.
+
+    >>> shown(0.0004), shown(2.71828)
+    (0.0, 2.72)
     """
     if isinstance(x, bool) or x is None:
         return x
@@ -283,6 +302,11 @@ def judged(c: dict, d: dict, metrics: dict) -> tuple:
     A comparative reading compares the ratio to the reference's value. A reference whose value is
     undefined or 0 (a reference run that never arrives) leaves the comparison undecided: inconclusive,
     unless the claim's own value is undefined too, which fails as an absolute value does.
+
+    >>> c, d = dict(experiment="a", reference="b", negated=False), dict(cls="comparative", metric="w", op=">",
+    ...                                                                 threshold=1.0, margin=0.1)
+    >>> judged(c, d, {"a": {"w": 3.0}, "b": {"w": 2.0}})
+    (3.0, 2.0, 1.5, 'holds')
     """
     m = metrics[c["experiment"]]
     if d["metric"] not in m:
@@ -369,7 +393,11 @@ def report(table: pd.DataFrame) -> str:
 
 
 def counts(table: pd.DataFrame) -> dict:
-    """How many claims hold, fail or are inconclusive; by-construction rows counted apart."""
+    """How many claims hold, fail or are inconclusive; by-construction rows counted apart.
+
+    >>> counts(pd.DataFrame(dict(verdict=["holds", "fails", "holds"], cls=["absolute", "absolute", "construction"])))
+    {'holds': 1, 'fails': 1, 'inconclusive': 0, 'by construction': 1}
+    """
     sim = table[table["cls"] != "construction"]
     out = {v: int((sim["verdict"] == v).sum()) for v in VERDICTS}
     out["by construction"] = int((table["cls"] == "construction").sum())
@@ -418,7 +446,12 @@ def wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float]:
 
 def support_table(held: dict) -> pd.DataFrame:
     """{(experiment, claim): [holds in draw 1, draw 2, ...]} as one row per claim: the draws, the share
-    in which the claim holds and its Wilson 95 % interval (all rounded to 3 decimals)."""
+    in which the claim holds and its Wilson 95 % interval (all rounded to 3 decimals).
+
+    >>> support_table({("fig08", "reaches"): [True, True, False]})
+      experiment    claim  draws  holds_fraction  ci_low  ci_high
+    0      fig08  reaches      3           0.667   0.208    0.939
+    """
     rows = []
     for (exp, claim), flags in held.items():
         n, k = len(flags), int(sum(flags))
@@ -431,7 +464,10 @@ def support_table(held: dict) -> pd.DataFrame:
 
 def check(table: pd.DataFrame) -> None:
     """Assert that every computed verdict is the one recorded in the claims table, and, where the table
-    records it (column `agreement`), whether its readings agree."""
+    records it (column `agreement`), whether its readings agree.
+
+    >>> check(pd.DataFrame(dict(experiment=["a"], verdict=["holds"], expected=["holds"])))   # all as recorded
+    """
     lines = differences(table)
     if lines:
         raise AssertionError("verdicts differ from data/ claims table:\n" + "\n".join(lines))
@@ -439,7 +475,12 @@ def check(table: pd.DataFrame) -> None:
 
 def differences(table: pd.DataFrame) -> list[str]:
     """Where a computed verdict, or its readings' agreement, is not the one the claims table records:
-    one line each (empty when all are)."""
+    one line each (empty when all are).
+
+    >>> differences(pd.DataFrame([dict(experiment="a", claim="reaches", metric="m", value=0.7, rule="<= 0.5",
+    ...                                verdict="fails", expected="holds")]))
+    ["  a: 'reaches' (m = 0.7, <= 0.5): now fails, recorded holds"]
+    """
     flipped = table[table["verdict"] != table["expected"]]
     lines = [f"  {r.experiment}: {r.claim!r} ({r.metric} = {r.value}, {r.rule}): "
              f"now {r.verdict}, recorded {r.expected}" for r in flipped.itertuples()]

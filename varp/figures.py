@@ -52,7 +52,18 @@ SPIKE_CMAP = colors.ListedColormap(POTENTIAL_CMAP(np.linspace(0.5, 1.0, 128)), n
 
 def styled(draw):
     """Draw a figure under the report's style (a decorator for the figure functions); a figure title
-    too long for the page is wrapped."""
+    too long for the page is wrapped.
+
+    >>> import matplotlib.figure
+    >>> @styled
+    ... def draw(title):
+    ...     fig = matplotlib.figure.Figure(figsize=(3, 2))
+    ...     _ = fig.suptitle(title)
+    ...     return fig
+    >>> print(draw("a title far too long to fit on one line of a figure three inches wide").get_suptitle())
+    a title far too long to fit on one line of a
+    figure three inches wide
+    """
     @functools.wraps(draw)
     def wrapper(*args, **kwargs):
         with style.context(STYLE):
@@ -118,14 +129,22 @@ def marks(row: dict, *columns) -> str:
 
 def parameter_text(name: str, value, chosen: bool = False, unit: str = "", overridden: bool = False) -> str:
     """'$\\alpha$ = 0.2', in the paper's symbol, with its unit, a dagger if we chose it, and a star
-    if the run's override set it."""
+    if the run's override set it.
+
+    >>> parameter_text("t_final", 400.0, unit="s", overridden=True)
+    '$t_f$ = 400 s*'
+    """
     text = f"${SYMBOLS.get(name, name)}$ = {value if isinstance(value, str) else _number(value)}"
     return text + (f" {unit}" if unit else "") + ("†" if chosen else "") + (OVERRIDDEN_MARK if overridden else "")
 
 
 def radians_text(degrees: float) -> str:
     """An angle given in degrees, in radians as the paper writes them: a multiple of π/2 as a
-    fraction of π, any other to two decimals."""
+    fraction of π, any other to two decimals.
+
+    >>> radians_text(90.0), radians_text(180.0), radians_text(0.0), radians_text(30.0)
+    ('π/2', 'π', '0', '0.52')
+    """
     q = Fraction(degrees / 180.0).limit_denominator(2)
     if math.isclose(float(q) * 180.0, degrees, abs_tol=1e-9):
         if q == 0:
@@ -136,7 +155,11 @@ def radians_text(degrees: float) -> str:
 
 
 def caption_line(row: dict, names, units: dict | None = None) -> str:
-    """The parameters `names` of a table row, comma-separated, the chosen ones marked."""
+    """The parameters `names` of a table row, comma-separated, the chosen ones marked.
+
+    >>> print(caption_line({"alpha": 0.2, "h": 0.01, "chosen": ("h",)}, ["alpha", "h"], {"h": "s"}))
+    $\\alpha$ = 0.2, $h$ = 0.01 s†
+    """
     units = units or {}
     chosen = set(row.get("chosen", ()))
     overridden = set(row.get("overridden", ()))
@@ -149,7 +172,11 @@ _PI = re.compile(r"(?<![A-Za-z])pi(?![A-Za-z])")
 
 
 def symbols(text: str) -> str:
-    """A table's plain-text label with the paper's symbols in mathtext: alpha, C_a, l_r^O, ..."""
+    """A table's plain-text label with the paper's symbols in mathtext: alpha, C_a, l_r^O, ...
+
+    >>> print(symbols("alpha = 0.5, l_r^O = 2"))
+    $\\alpha$ = 0.5, $\\ell_r^O$ = 2
+    """
     text = _PI.sub("π", _GREEK.sub(lambda m: f"$\\{m.group(1)}$", text))
     return _RANGES.sub(lambda m: "$" + ("C" if m.group(1) == "C" else "\\ell") + f"_{m.group(2)}"
                        + (m.group(3) or "") + "$", text)
@@ -334,6 +361,16 @@ def header(fig, title: str, caption: str = "", table=None, source: str = "", tex
     one line (shared by every panel, so panel titles keep only what differs; with what † means when
     it, the title or any of `texts`, the panel titles, has one) and one line per claim of `table` (a
     claims table, `varp.claims.evaluate`): its verdict, mark and colour, the measured value and the rule. The lines are kept on the figure (`fig.verdicts`) for the saved file's metadata.
+
+    >>> import matplotlib.figure, pandas as pd
+    >>> fig = matplotlib.figure.Figure(figsize=(7.2, 3))
+    >>> table = pd.DataFrame([dict(experiment="fig03", claim="reaches the target", verdict="holds", cls="absolute",
+    ...                            metric="min_target_distance", value=0.12, rule="<= 0.5 ±10%")])
+    >>> body = header(fig, "Fig 3", "alpha = 0.2", table)
+    >>> type(body).__name__, fig.verdicts
+    ('SubFigure', ['fig03: holds: reaches the target'])
+    >>> [t.get_text() for t in fig.subfigs[0].texts][:2]
+    ['Fig 3 — claims: 1 of 1 hold', 'alpha = 0.2']
     """
     lines = []
     if any("†" in t for t in (title, caption, *texts)):     # what the dagger means, once per figure
@@ -389,7 +426,13 @@ def joined_legend(*axes) -> tuple:
 
 def titled(fig, title, claims=None, source: str = "", body_height=None):
     """A figure's title: a plain title when no claims are given, else the header of `header` (the title
-    with how many claims hold and one line per claim); returns what to draw the panels in."""
+    with how many claims hold and one line per claim); returns what to draw the panels in.
+
+    >>> import matplotlib.figure
+    >>> fig = matplotlib.figure.Figure()
+    >>> titled(fig, "Fig 2") is fig, fig.get_suptitle()
+    (True, 'Fig 2')
+    """
     if claims is None:
         if title:
             fig.suptitle(title)
@@ -399,7 +442,15 @@ def titled(fig, title, claims=None, source: str = "", body_height=None):
 
 def potential_colorbar(fig, norm, cmap, ax, label: str, **kwargs):
     """A potential's colour bar, ticked on both halves of a two-slope scale (the pit below the far
-    field, the spikes above it, each linear on its own half, so the bar says it is not linear)."""
+    field, the spikes above it, each linear on its own half, so the bar says it is not linear).
+
+    >>> import matplotlib.figure
+    >>> fig = matplotlib.figure.Figure()
+    >>> cmap, norm = potential_scale([-2.0, 0.0, 3.0], centre=0.0)
+    >>> bar = potential_colorbar(fig, norm, cmap, fig.subplots(), "V")
+    >>> [t.get_text() for t in bar.ax.get_yticklabels()], bar.ax.get_ylabel()
+    (['-2', '-1', '0', '1.5', '3'], 'V\\nnon-linear: each side of 0 linear')
+    """
     bar = fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=ax, **kwargs)
     if isinstance(norm, colors.TwoSlopeNorm):
         lo, mid, hi = float(norm.vmin), float(norm.vcenter), float(norm.vmax)

@@ -47,8 +47,14 @@ def assigned_names(source: str) -> list:
 
 
 def declared_and_injected(history) -> tuple:
-    """(the names the cells before papermill's injected cell assign, the names it injects), or
-    ([], []) when nothing was injected; `history` is IPython's `In` (its first entry is empty)."""
+    r"""(the names the cells before papermill's injected cell assign, the names it injects), or
+    ([], []) when nothing was injected; `history` is IPython's `In` (its first entry is empty).
+
+    >>> declared_and_injected(["", "alpha = None\nh = None", "# Parameters\nalpha = 0.5\n", "print(alpha)"])
+    (['alpha', 'h'], ['alpha'])
+    >>> declared_and_injected(["", "alpha = None"])
+    ([], [])
+    """
     history = [source for source in history if isinstance(source, str)]
     for k, source in enumerate(history):
         if source.lstrip().startswith(INJECTED):

@@ -155,15 +155,39 @@ def check_magnitudes(Ca, la, Cr, lr, names=("Ca", "la", "Cr", "lr"), where: str 
     return Ca, la, Cr, lr
 
 
-def slope_columns(Ca, la, Cr, lr, inverse: bool = False):
+def _slope_in(exp):
+    """The slope of eq 4's profile written once, for the `exp` of floats or of arrays (below)."""
+    def slope(d, k_a, l_a, k_r, l_r):
+        return k_a * exp(-d / l_a) + k_r * exp(-d / l_r)
+    return slope
+
+
+#: dV/dd = k_a e^{-d/l_a} + k_r e^{-d/l_r} at one distance d, in floats (eqs 2, 7, 20-21, 42), the
+#: coefficients (k_a, l_a, k_r, l_r) of `slope_columns`. This is the slope's one spelling: every
+#: compiled loop of varp (the Kelly robot's, the swarm's, M-VARP's on S^2) compiles this function
+#: with numba, and the step loops in plain Python call it.
+#:
+#: >>> round(slope(1.0, 0.8, 5.0, -6.0, 0.5), 6)      # Fig 3's target and obstacle at d = 1
+#: -0.157051
+slope = _slope_in(math.exp)
+slope.__doc__ = "dV/dd = k_a e^{-d/l_a} + k_r e^{-d/l_r} at one distance d (eqs 2, 7, 20-21, 42)."
+
+#: `slope` on arrays (numpy's exp, element by element): the numpy paths of the models call it.
+#:
+#: >>> slopes(np.array([0.0, 1.0]), 0.8, 5.0, -6.0, 0.5).round(6).tolist()
+#: [-5.2, -0.157051]
+slopes = _slope_in(np.exp)
+slopes.__doc__ = "dV/dd = k_a e^{-d/l_a} + k_r e^{-d/l_r} at the distances d, an array (eqs 2, 7, 42)."
+
+
+def slope_columns(Ca, la, Cr, lr):
     """The two exponentials of the slope dV/dd as (k_a, l_a, k_r, l_r), numbers or arrays:
 
         dV/dd(d) = k_a e^{-d/l_a} + k_r e^{-d/l_r},   k_a = C_a/l_a,  k_r = -C_r/l_r      (eqs 7, 42)
 
     the pairs of `Source.terms()` padded to exactly two, for compiled loops that need a fixed shape:
     a term whose magnitude is 0 becomes (0, 1), which adds an exact 0 and never divides by its length.
-    With `inverse`, the lengths are returned as 1/l (0 for a term switched off). The values must have
-    passed `check_magnitudes`.
+    They are the arguments of `slope` after d. The values must have passed `check_magnitudes`.
 
     >>> [float(v) for v in slope_columns(0.5, 2.0, 1.0, 0.5)]
     [0.25, 2.0, -2.0, 0.5]
@@ -177,8 +201,6 @@ def slope_columns(Ca, la, Cr, lr, inverse: bool = False):
     lr_safe = np.where(on_r, lr, 1.0)
     k_a = np.where(on_a, Ca / la_safe, 0.0)
     k_r = np.where(on_r, -Cr / lr_safe, 0.0)
-    if inverse:
-        return k_a, np.where(on_a, 1.0 / la_safe, 0.0), k_r, np.where(on_r, 1.0 / lr_safe, 0.0)
     return k_a, la_safe, k_r, lr_safe
 
 
@@ -234,6 +256,8 @@ def profile_slope(d, Ca: float, la: float, Cr: float = 0.0, lr: float = 1.0, p: 
     """dV/dd = (C_a/l_a) e^{-d/l_a} - (C_r/l_r) e^{-d/l_r}, the bracket of eqs 7, 20-21 and 42 (with
     another exponent p, each exponential times p (d/l)^(p-1) with (d/l)^p in it)."""
     d = np.asarray(d, dtype=float)
+    if p == 1.0:
+        return slopes(d, *slope_columns(Ca, la, Cr, lr))
     s = np.zeros_like(d)
     if Ca != 0.0:
         s = s + (Ca / la) * decay_slope(d, la, p)
@@ -308,10 +332,16 @@ def gradient(sources: Sequence[Source], points) -> np.ndarray:
 
 
 def planar_terms(sources: Sequence[Source]) -> tuple:
-    """Sources flattened for the scalar fast path: ((q_x, q_y, ((C/l, l), ...)), ...); a source of
-    another profile (p != 1) carries its exponent last: (q_x, q_y, pairs, p)."""
+    """Sources flattened for the scalar fast path: ((q_x, q_y, (k_a, l_a, k_r, l_r)), ...), the
+    coefficients of `slope_columns` as floats; a source of another profile (p != 1) carries its
+    exponent last: (q_x, q_y, coefficients, p).
+
+    >>> planar_terms([Source((5.0, 6.0), Cr=3.0, lr=0.5)])
+    ((5.0, 6.0, (0.0, 1.0, -6.0, 0.5)),)
+    """
     sources = check_sources(sources, dim=2)
-    return tuple((s.position[0], s.position[1], s.terms()) + ((s.p,) if s.p != 1.0 else ()) for s in sources)
+    return tuple((s.position[0], s.position[1], tuple(float(c) for c in slope_columns(s.Ca, s.la, s.Cr, s.lr)))
+                 + ((s.p,) if s.p != 1.0 else ()) for s in sources)
 
 
 def planar_gradient(terms: tuple, x: float, y: float) -> tuple[float, float]:
@@ -322,22 +352,18 @@ def planar_gradient(terms: tuple, x: float, y: float) -> tuple[float, float]:
     """
     gx = 0.0
     gy = 0.0
-    exp = math.exp
     for term in terms:
-        qx, qy, pairs = term[:3]
+        qx, qy, (k_a, l_a, k_r, l_r) = term[:3]
         dx = x - qx
         dy = y - qy
         d = math.sqrt(dx * dx + dy * dy)
         if d == 0.0:
             continue
-        slope = 0.0
         if len(term) == 3:                      # the paper's exponential
-            for c_over_l, length in pairs:
-                slope += c_over_l * exp(-d / length)
+            s = slope(d, k_a, l_a, k_r, l_r)
         else:                                   # another exponent p (section 2.1's other forms)
-            for c_over_l, length in pairs:
-                slope += c_over_l * float(shape_slope(d / length, term[3]))
-        f = slope / d
+            s = k_a * float(shape_slope(d / l_a, term[3])) + k_r * float(shape_slope(d / l_r, term[3]))
+        f = s / d
         gx += f * dx
         gy += f * dy
     return gx, gy

@@ -81,7 +81,11 @@ def evaluated() -> pd.DataFrame:
 
 
 def read_values(path=VALUES) -> pd.DataFrame:
-    """The committed `data/claim_values.csv`."""
+    """The committed `data/claim_values.csv`.
+
+    >>> read_values().columns.tolist()
+    ['experiment', 'claim', 'metric', 'value', 'rule', 'flips_at', 'verdict', 'readings', 'agreement']
+    """
     return pd.read_csv(path, keep_default_na=False, na_values=[""], dtype={"flips_at": str})
 
 
@@ -159,7 +163,15 @@ def section(data=DATA, values: pd.DataFrame | None = None) -> str:
 
 
 def replaced(text: str, body: str) -> str:
-    """`text` (the README) with its results section replaced by `body`."""
+    """`text` (the README) with its results section replaced by `body`.
+
+    >>> replaced(f"intro\\n{BEGIN}\\nold\\n{END}\\n", "new\\n")
+    'intro\\n<!-- results -->\\nnew\\n<!-- /results -->\\n'
+    >>> replaced("no section", "new\\n")
+    Traceback (most recent call last):
+    ...
+    ValueError: the README has no <!-- results --> ... <!-- /results --> section
+    """
     pattern = re.compile(re.escape(BEGIN) + r"\n.*?" + re.escape(END), re.S)
     if not pattern.search(text):
         raise ValueError(f"the README has no {BEGIN} ... {END} section")
@@ -168,7 +180,18 @@ def replaced(text: str, body: str) -> str:
 
 def write(readme=README, body: str | None = None, values=VALUES) -> Path:
     """Judge the claims on fresh runs into `data/claim_values.csv`, then rewrite the README's results
-    section from `data/`, both atomically (with `body`, only the README, with that section)."""
+    section from `data/`, both atomically (with `body`, only the README, with that section).
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     readme = Path(tmp, "README.md")
+    ...     _ = readme.write_text(f"# VARP\\n{BEGIN}\\nold\\n{END}\\n")
+    ...     print(write(readme, body="new\\n").read_text(), end="")
+    # VARP
+    <!-- results -->
+    new
+    <!-- /results -->
+    """
     readme = Path(readme)
     if body is None:
         with atomic_path(values, ".csv") as tmp:
@@ -182,7 +205,15 @@ def write(readme=README, body: str | None = None, values=VALUES) -> Path:
 
 def stale(readme=README, body: str | None = None, values=VALUES) -> list[str]:
     """What `write` would change: "README.md" when its results section is not what the data says,
-    "claim_values.csv" when fresh runs give other values (with `body`, only the README is compared)."""
+    "claim_values.csv" when fresh runs give other values (with `body`, only the README is compared).
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     readme = Path(tmp, "README.md")
+    ...     _ = readme.write_text(f"# VARP\\n{BEGIN}\\nold\\n{END}\\n")
+    ...     stale(readme, body="old\\n"), stale(readme, body="new\\n")
+    ([], ['README.md'])
+    """
     out = []
     if body is None:
         if _values_text(evaluated()) != Path(values).read_text():
@@ -195,6 +226,15 @@ def stale(readme=README, body: str | None = None, values=VALUES) -> list[str]:
 
 
 def main(argv) -> None:
+    """The command line: no argument writes, `--check` only says what is stale; anything else shows
+    the module's help.
+
+    >>> try:
+    ...     main(["--help"])
+    ... except SystemExit as stop:
+    ...     print(str(stop).splitlines()[0])
+    The verdict on the paper, written from `data/` into the README: `python -m varp.results`
+    """
     if argv == ["--check"]:
         old = stale()
         if old:

@@ -75,7 +75,14 @@ def save_paper_figure(fig, figures_dir, name: str) -> Path:
     A constrained layout with colour bars and insets settles on its second pass, so the layout runs
     twice and is then frozen: the PNG, the PDF and the notebook's preview show the same, settled,
     layout, and none of them pays for a third pass (about 0.35 s on Figs 2-14). The frozen layout is
-    checked once for both copies."""
+    checked once for both copies.
+
+    >>> import matplotlib.figure, tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     png = save_paper_figure(matplotlib.figure.Figure(figsize=(1, 1)), tmp, "fig99")
+    ...     png.name, sorted(p.name for p in Path(tmp).iterdir())
+    ('fig99.png', ['fig99.pdf', 'fig99.png'])
+    """
     settle_layout(fig)
     png = Path(figures_dir) / f"{name}.png"
     smallest = print_check(fig, png.name)
@@ -86,7 +93,18 @@ def save_paper_figure(fig, figures_dir, name: str) -> Path:
 
 def settle_layout(fig, passes: int = 2) -> None:
     """Run a figure's layout engine `passes` times, then freeze its positions (no engine), so that
-    every later draw shows this layout without recomputing it."""
+    every later draw shows this layout without recomputing it.
+
+    >>> import matplotlib.figure
+    >>> fig = matplotlib.figure.Figure(figsize=(2, 2), layout="constrained")
+    >>> ax = fig.subplots()
+    >>> ax.set_axis_off()
+    >>> settle_layout(fig)
+    >>> before = ax.get_position().bounds
+    >>> fig.draw_without_rendering()                  # a later draw moves nothing
+    >>> type(fig.get_layout_engine()).__name__, [round(float(v), 3) for v in before], ax.get_position().bounds == before
+    ('PlaceHolderLayoutEngine', [0.021, 0.021, 0.958, 0.958], True)
+    """
     engine = fig.get_layout_engine()
     if engine is None or type(engine).__name__ == "PlaceHolderLayoutEngine":   # frozen already
         return

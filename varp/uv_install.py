@@ -79,7 +79,11 @@ def uv_settings(settings: dict) -> tuple[list, dict]:
 
 def main(argv: list) -> int:
     """Run `argv` (uv and its subcommand, e.g. `uv pip sync ... environment.txt`) with pip's index
-    settings added after the subcommand's words."""
+    settings added after the subcommand's words.
+
+    >>> main(["uv"])            # too few words: the usage, on stderr, and exit status 2
+    2
+    """
     if len(argv) < 3:
         print("usage: python -I varp/uv_install.py UV pip sync|install [uv options] REQUIREMENTS", file=sys.stderr)
         return 2

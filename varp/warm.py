@@ -48,7 +48,13 @@ PARTS = {"kelly": warm_kelly, "sphere": warm_sphere}
 
 
 def warm(parts=None) -> None:
-    """Compile (or load from numba's cache) the shared loops of each part named (all by default)."""
+    """Compile (or load from numba's cache) the shared loops of each part named (all by default).
+
+    >>> warm(["moon"])
+    Traceback (most recent call last):
+    ...
+    ValueError: parts must be among ['kelly', 'sphere'], got ['moon']
+    """
     names = list(PARTS) if not parts else list(parts)
     unknown = [p for p in names if p not in PARTS]
     if unknown:

@@ -40,12 +40,19 @@ def _project(ax, pts, view, e1, e2, **kw):
 def boresight_figure(items, title: str = "", claims=None) -> Figure:
     """items: [(experiment, run, setup)]. A header (the title with how many claims hold, one line per
     claim of `claims`); left: the boresight b = R e_z on S^2 (seen from the Sun's side) with the
-    keep-out cone; right: the distance to the target attitude and the Sun angle against time."""
+    keep-out cone; right: the distance to the target attitude and the Sun angle against time.
+
+    >>> from varp.attitude.setups import attitude_setup
+    >>> setup = attitude_setup("cone", {"steps": 10})
+    >>> fig = boresight_figure([("cone", setup.simulate(), setup)], "a short slew")
+    >>> [a.get_title() for a in fig.axes][1:]
+    ['distance to the target attitude', "the boresight's angle to the Sun"]
+    """
     fig = Figure(figsize=(PAGE_WIDTH, 4.4), layout="constrained")
     body = header(fig, title, "", claims, "data/attitude_claims.csv", body_height=4.3)
     ax, ad, asun = body.add_subplot(1, 2, 1), body.add_subplot(2, 2, 2), body.add_subplot(2, 2, 4)
     setup0 = items[0][2]
-    sun = np.asarray(setup0.cone.sun)
+    sun = np.asarray(setup0.scene["cone"].sun)
     b0 = boresight(np.asarray(setup0.x0))
     bT = boresight(np.asarray(setup0.target.position))
     view = sun + 0.5 * (b0 + bT)
@@ -61,9 +68,9 @@ def boresight_figure(items, title: str = "", claims=None) -> Figure:
         b = math.radians(lon)
         _project(ax, np.stack([np.cos(t) * np.cos(b), np.cos(t) * np.sin(b), np.sin(t)], -1), view, e1, e2,
                  color="0.8", lw=0.5)
-    theta = math.radians(setup0.cone.cone_deg)
+    theta = math.radians(setup0.scene["cone"].cone_deg)
     ring = geodesic_circle(sun, theta, n=241)
-    ax.fill(ring @ e1, ring @ e2, color="#ffd54f", alpha=0.5, lw=0, label=f"keep-out cone ({setup0.cone.cone_deg:g}°)")
+    ax.fill(ring @ e1, ring @ e2, color="#ffd54f", alpha=0.5, lw=0, label=f"keep-out cone ({setup0.scene['cone'].cone_deg:g}°)")
     ax.plot(ring @ e1, ring @ e2, color="#e6a700", lw=1.2)
     ax.plot(sun @ e1, sun @ e2, marker="*", ms=16, color="#e6a700", ls="", label="Sun direction")
     for name, run, setup in items:
@@ -86,7 +93,7 @@ def boresight_figure(items, title: str = "", claims=None) -> Figure:
     ad.annotate("arrival radius 0.1 rad", (1.0, math.degrees(0.1)), xycoords=("axes fraction", "data"),
                 xytext=(-2, 3), textcoords="offset points", ha="right", va="bottom", fontsize=7, color="0.3")
     ad.legend(loc="upper right")
-    asun.axhspan(0.0, setup0.cone.cone_deg, color="#ffd54f", alpha=0.5, lw=0)
+    asun.axhspan(0.0, setup0.scene["cone"].cone_deg, color="#ffd54f", alpha=0.5, lw=0)
     asun.text(0.99, 0.04, "inside the cone", transform=asun.transAxes, ha="right", fontsize=7, color="#8a6500")
     asun.set_ylim(0.0, None)
     asun.set_ylabel("angle (deg)")

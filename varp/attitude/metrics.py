@@ -23,18 +23,36 @@ attitudes = positions
 
 
 def target_distance(run: pd.DataFrame, setup) -> np.ndarray:
-    """d(R(t), R_T) at every step."""
+    """d(R(t), R_T) at every step.
+
+    >>> from varp.attitude.setups import attitude_setup
+    >>> setup = attitude_setup("slew", {"steps": 10})
+    >>> np.round(target_distance(setup.simulate(), setup)[[0, -1]], 6).tolist()    # 2 rad to go at the start
+    [1.999995, 1.995639]
+    """
     return setup.manifold.dist(attitudes(run), np.asarray(setup.target.position))
 
 
 def sun_angle_deg(run: pd.DataFrame, setup) -> np.ndarray:
-    """The boresight's angle to the Sun at every step, in degrees."""
-    return np.degrees(setup.cone.sun_angle(attitudes(run)))
+    """The boresight's angle to the Sun at every step, in degrees.
+
+    >>> from varp.attitude.setups import attitude_setup
+    >>> setup = attitude_setup("slew", {"steps": 10})
+    >>> np.round(sun_angle_deg(setup.simulate(), setup)[[0, -1]], 3).tolist()
+    [57.478, 57.255]
+    """
+    return np.degrees(setup.scene["cone"].sun_angle(attitudes(run)))
 
 
 def subgroup_offset(run: pd.DataFrame, setup) -> float:
     """max_t |w(t) - (w(t).u) u|, w(t) = vee(log(R0^T R(t))), u the axis of w0: 0 on the subgroup
-    R0 exp(s u^) (rounding aside), whatever s(t) does."""
+    R0 exp(s u^) (rounding aside), whatever s(t) does.
+
+    >>> from varp.attitude.setups import attitude_setup
+    >>> on, off = attitude_setup("subgroup", {"steps": 10}), attitude_setup("slew", {"steps": 10})
+    >>> round(subgroup_offset(on.simulate(), on), 6), round(subgroup_offset(off.simulate(), off), 6)
+    (0.0, 0.000499)
+    """
     w0 = np.asarray(setup.row["w0"], dtype=float)
     u = w0 / np.linalg.norm(w0)
     R = attitudes(run).reshape(-1, 3, 3)
@@ -45,17 +63,24 @@ def subgroup_offset(run: pd.DataFrame, setup) -> float:
 
 
 def metrics(run: pd.DataFrame, setup, settings: dict) -> dict:
-    """Every metric of the attitude claims for one run."""
+    """Every metric of the attitude claims for one run.
+
+    >>> from varp.attitude.setups import attitude_setup
+    >>> setup = attitude_setup("slew", {"steps": 10})
+    >>> m = metrics(setup.simulate(), setup, {"arrival_radius": 0.1})
+    >>> round(m["min_target_distance"], 6), m["closest_obstacle_over_lr"], m["arrival_time"]   # 0.1 s: not there
+    (1.995639, inf, nan)
+    """
     d = target_distance(run, setup)
     R = attitudes(run)
     closest = math.inf
     for s in setup.obstacles:
         closest = min(closest, float(setup.manifold.dist(R, np.asarray(s.position)).min()) / s.lr)
     arrived = np.flatnonzero(d <= settings["arrival_radius"])
-    sun = setup.cone.sun_angle(R)
+    sun = setup.scene["cone"].sun_angle(R)
     return dict(min_target_distance=float(d.min()), final_target_distance=float(d[-1]),
                 closest_obstacle_over_lr=closest,
-                min_sun_angle_over_cone=float(sun.min()) / math.radians(setup.cone.cone_deg),
+                min_sun_angle_over_cone=float(sun.min()) / math.radians(setup.scene["cone"].cone_deg),
                 min_sun_angle_deg=math.degrees(float(sun.min())),
                 subgroup_offset=subgroup_offset(run, setup),
                 arrival_time=float(run["t"].iloc[arrived[0]]) if arrived.size else math.nan,

@@ -1,5 +1,5 @@
-"""What notebook 09 calls: the attitude slews run, drawn and judged (data/attitude_claims.csv), and the
-energy analysis's claims (data/energy_claims.csv) judged from the measured orders and Fig 8's trap.
+"""What notebook 09 calls: the attitude slews run, drawn and judged (data/attitude_claims.csv). (The energy
+analysis's claims are the energy study's, `varp.studies.energy.energy_claims`.)
 
 >>> report = AttitudeReport(figures_dir=None)
 >>> report.selected
@@ -7,8 +7,6 @@ energy analysis's claims (data/energy_claims.csv) judged from the measured order
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 import pandas as pd
@@ -21,7 +19,6 @@ from .metrics import metrics, subgroup_offset, target_distance
 from .setups import attitude_rows, attitude_setup
 
 ATTITUDE_CLAIMS = DATA / "attitude_claims.csv"
-ENERGY_CLAIMS = DATA / "energy_claims.csv"
 
 
 class AttitudeReport(C.ClaimsReport):
@@ -66,13 +63,3 @@ class AttitudeReport(C.ClaimsReport):
             rows.append({"stretch": label, "t_end": round(float(part["t"].iloc[-1]), 2),
                          "max offset (rad)": C.sig(offset, 2) if offset > 1e-9 else "< 1e-9 (rounding)"})
         return pd.DataFrame(rows)
-
-
-def energy_claims(orders: dict, trap: dict) -> pd.DataFrame:
-    """data/energy_claims.csv judged: orders {experiment: residual_orders table}, trap (trap_gradient of fig08)."""
-    claims = C.read_claims(ENERGY_CLAIMS, "energy")
-    values = {"fig08": {"trap_gradient_ratio": trap["trap_gradient_ratio"]}}
-    for e, table in orders.items():
-        by = table.groupby("method")["order"].first()
-        values[e] = {f"energy_residual_order_{m}": float(by.get(m, math.nan)) for m in ("euler", "heun")}
-    return C.evaluate(claims, values)

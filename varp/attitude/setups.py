@@ -1,6 +1,6 @@
 """The attitude experiments as rows of `data/attitude_experiments.csv`, turned into ready-to-run set-ups.
 
-`attitude_setup("cone")` reads row cone, applies any overrides and returns an `AttitudeSetup`: the
+`attitude_setup("cone")` reads row cone, applies any overrides and returns an `MvarpSetup`: the
 manifold `SO3()`, the target and forbidden attitudes as `Source`s of rotation matrices, the Sun cone's
 potential term, and the initial state R0, v0 = R0 w0^ (w0 the body angular velocity).
 
@@ -11,11 +11,9 @@ potential term, and the initial state R0, v0 = R0 w0^ (w0 the body angular veloc
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 from ..manifolds import SO3
 from ..manifolds.so3 import hat
-from ..mvarp import model
+from ..mvarp.setups import MvarpSetup
 from ..paths import DATA
 from ..potentials import Source
 from ..tables import read_table, with_overrides
@@ -50,43 +48,8 @@ def _triples(where: str, name: str, values) -> list:
     return [tuple(values[i:i + 3]) for i in range(0, len(values), 3)]
 
 
-@dataclass(frozen=True)
-class AttitudeSetup:
-    """An SO(3) M-VARP experiment ready to run: sources, the cone term, the initial state."""
-
-    experiment: str
-    row: dict
-    target: Source
-    obstacles: tuple
-    cone: BoresightCone
-    x0: tuple
-    v0: tuple
-    alpha: float
-    mu: float
-    steps: int
-    h: float
-    overrides: dict = field(default_factory=dict)
-    method: str = "euler"
-    manifold: SO3 = SO3_SPACE
-
-    @property
-    def sources(self) -> tuple:
-        return (self.target, *self.obstacles)
-
-    @property
-    def terms(self) -> tuple:
-        """The cone's potential when it is felt (C_r > 0); drawn only otherwise."""
-        return (self.cone,) if self.cone.Cr > 0.0 else ()
-
-    def simulate(self, steps: int | None = None, h: float | None = None, method: str | None = None):
-        """Run `varp.mvarp.simulate` on SO3() (eq 52, or the Heun step) with this set-up."""
-        return model.simulate(self.manifold, self.sources, self.x0, self.v0, self.alpha, self.mu,
-                              self.steps if steps is None else steps, self.h if h is None else h,
-                              method or self.method, terms=self.terms)
-
-
 def attitude_setup(experiment: str, overrides: dict | None = None, path=ATTITUDE_TABLE,
-                   method: str = "euler") -> AttitudeSetup:
+                   method: str = "euler") -> MvarpSetup:
     """The set-up of one row, with `overrides` (column -> value) applied and checked first."""
     rows = attitude_rows(path)
     if experiment not in rows:
@@ -102,5 +65,7 @@ def attitude_setup(experiment: str, overrides: dict | None = None, path=ATTITUDE
                       for w in _triples(where, "forbidden_rotvecs", row["forbidden_rotvecs"]))
     cone = BoresightCone(sun=row["sun"], Cr=row["Cr_sun"], lr=row["lr_sun"], cone_deg=row["cone_deg"])
     v0 = (R0.reshape(3, 3) @ hat(row["w0"])).ravel()
-    return AttitudeSetup(experiment, row, target, obstacles, cone, tuple(R0), tuple(v0), row["alpha"],
-                         row["mu"], row["steps"], row["h"], applied, method)
+    return MvarpSetup(name=experiment, row=row, manifold=SO3_SPACE, target=target, obstacles=obstacles,
+                      x0=tuple(R0), v0=tuple(v0), alpha=row["alpha"], mu=row["mu"], steps=row["steps"], h=row["h"],
+                      overrides=applied, method=method, terms=(cone,) if cone.Cr > 0.0 else (),
+                      scene={"cone": cone})

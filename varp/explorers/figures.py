@@ -17,7 +17,7 @@ from matplotlib.patches import Circle
 from matplotlib.ticker import MaxNLocator
 
 from ..figures import potential_scale, styled
-from ..kelly.metrics import distance_to as plane_distance
+from ..trajectory import distance_to as plane_distance
 from ..kelly.metrics import plot_extent
 from ..mvarp.figures import graticule_lines, project, view_frame, visible_half
 from ..mvarp.metrics import distance_to, positions
@@ -45,7 +45,12 @@ def _colour(image, V) -> None:
 class KellyCanvas:
     """The Kelly explorer's figure: (left) the plan view, V (eq 4) as shading, the path, the start,
     the target and the obstacles with their repulsive range ℓ_r dashed; (right) F_R(t), F_L(t) and
-    the distance to the target."""
+    the distance to the target.
+
+    >>> canvas = KellyCanvas(grid=20)            # the plan, the thrusts and the distance's own y axis
+    >>> [ax.get_xlabel() for ax in canvas.figure.axes], canvas.V.get_array().shape
+    (['x (m)', 't (s)', ''], (2, 2))
+    """
 
     @styled
     def __init__(self, grid: int = 90):
@@ -79,7 +84,19 @@ class KellyCanvas:
         _few_ticks(self.plan, self.fans, self.dist_axes)
 
     def update(self, setup, run, title: str) -> None:
-        """Redraw for the set-up `setup` (a `KellySetup`) and its run (columns t x y FR FL)."""
+        """Redraw for the set-up `setup` (a `KellySetup`) and its run (columns t x y FR FL).
+
+        >>> import pandas as pd
+        >>> from varp.kelly.setups import kelly_setup
+        >>> run = pd.DataFrame({"t": [0.0, 1.0, 2.0], "x": [0.0, 1.0, 2.0], "y": [0.0, 0.5, 1.5],
+        ...                     "FR": [0.1, 0.2, 0.1], "FL": [0.1, 0.0, 0.1]})      # a made-up path, t x y FR FL
+        >>> canvas = KellyCanvas(grid=20)
+        >>> canvas.update(kelly_setup("fig03"), run, "fig03, a made-up path")
+        >>> canvas.title.get_text(), canvas.V.get_array().shape, len(canvas.ranges)     # one obstacle
+        ('fig03, a made-up path', (20, 20), 1)
+        >>> canvas.distance.get_ydata().round(4).tolist()          # to the target at (12, 12)
+        [16.9706, 15.9138, 14.5]
+        """
         x0, x1, y0, y1 = extent = plot_extent(setup, run)
         X, Y = np.meshgrid(np.linspace(x0, x1, self.grid), np.linspace(y0, y1, self.grid))
         V = potential(setup.sources, np.stack([X, Y], axis=-1))
@@ -111,7 +128,12 @@ class SphereCanvas:
     """The sphere explorer's figure: (left) S^2 seen from above the midpoint of the start and the
     target (an orthographic projection), coloured by V (eq 40), with a 30° graticule, the path
     (solid on the near side, faint behind), the start, the target and the obstacles; (right) the
-    geodesic distances to the target and the nearest obstacle against the step."""
+    geodesic distances to the target and the nearest obstacle against the step.
+
+    >>> canvas = SphereCanvas(arrival_radius=0.1, grid=20)
+    >>> [ax.get_xlabel() for ax in canvas.figure.axes], canvas.dist.get_legend_handles_labels()[1]
+    (['', 'step'], ['to target', 'to nearest obstacle'])
+    """
 
     @styled
     def __init__(self, arrival_radius: float | None = None, grid: int = 160):
@@ -147,7 +169,14 @@ class SphereCanvas:
     @staticmethod
     def frame(setup) -> np.ndarray:
         """The view's orthonormal frame (right, up, towards the viewer): from above the midpoint of
-        the start and the target, north up (so the view moves only when the start does)."""
+        the start and the target, north up (so the view moves only when the start does).
+
+        >>> from varp.mvarp.setups import sphere_setup
+        >>> setup = sphere_setup("fig15a")           # from (0, 0) to the target at 45 E on the equator
+        >>> frame = SphereCanvas.frame(setup)       # rows: right, up, towards the viewer
+        >>> frame[2].round(4).tolist(), round(float(frame[1, 2]), 6)
+        ([0.9239, 0.3827, 0.0], 1.0)
+        """
         q, x0 = np.asarray(setup.target.position), np.asarray(setup.x0)
         w = q + x0
         return view_frame(w if np.linalg.norm(w) > 1e-6 else q)
@@ -175,7 +204,18 @@ class SphereCanvas:
         return np.column_stack([np.where(keep, x, np.nan), np.where(keep, y, np.nan)])
 
     def update(self, setup, run, title: str) -> None:
-        """Redraw for the set-up `setup` (a `SphereSetup` on S^2) and its run (eq 52)."""
+        """Redraw for the set-up `setup` (a `SphereSetup` on S^2) and its run (eq 52).
+
+        >>> import pandas as pd
+        >>> from varp.manifolds import latlon_to_point
+        >>> from varp.mvarp.setups import sphere_setup
+        >>> X = latlon_to_point([0.0, 0.0, 0.0], [0.0, 15.0, 30.0])       # along the equator, towards 45 E
+        >>> run = pd.DataFrame(np.hstack([X, 0 * X]), columns=["x1", "x2", "x3", "v1", "v2", "v3"]).assign(step=[0, 1, 2])
+        >>> canvas = SphereCanvas(arrival_radius=0.1, grid=20)
+        >>> canvas.update(sphere_setup("fig15a"), run, "fig15a, a made-up path")
+        >>> canvas.title.get_text(), canvas.to_target.get_ydata().round(4).tolist(), canvas.V.get_array().shape
+        ('fig15a, a made-up path', [0.7854, 0.5236, 0.2618], (20, 20))
+        """
         frame = self.frame(setup)
         self._background(setup, frame)
         if self.view is None or not np.allclose(frame, self.view):

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from ..checks import finite_real, nonnegative, positive
 from ..kelly.compiled import trajectory
-from ..kelly.metrics import arrival_index, distance_to
+from ..trajectory import arrival_index, distance_to
 from ..kelly.setups import kelly_rows, kelly_setup
 from ..paths import DATA
 from ..tables import read_settings
@@ -54,6 +54,14 @@ class KellyExplorer(P.Explorer):
     **fixed
         Other columns of the table fixed for every redraw (`t_final=600`, `obstacles_x="10 11"`),
         checked as papermill overrides are.
+
+    >>> ex = KellyExplorer("fig06", t_final=5)             # the barrier of four obstacles
+    >>> ex.defaults["Cr_O"], ex.fixed, len(ex.run()[0].obstacles)
+    (3.0, {'t_final': 5}, 4)
+    >>> ex.run(start_x=float("inf"))
+    Traceback (most recent call last):
+    ...
+    ValueError: start_x (start x, m) must be finite, got inf
     """
 
     def __init__(self, experiment: str = "fig03", **fixed):
@@ -65,23 +73,52 @@ class KellyExplorer(P.Explorer):
         self.sliders = P.named_sliders(SLIDERS, list(self.defaults))
 
     def setup(self, overrides: dict):
+        """The `KellySetup` of the row with the table overrides `overrides` (`varp.kelly.setups`).
+
+        >>> setup = KellyExplorer("fig03").setup({"alpha": 0.5, "t_final": 5})
+        >>> setup.alpha, setup.start, setup.target.position, len(setup.obstacles)
+        (0.5, (0.0, 0.0), (12.0, 12.0), 1)
+        """
         return kelly_setup(self.experiment, overrides, rows=self.rows)
 
     @staticmethod
     def simulate(setup):
-        """Forward Euler (eqs 29-32) with the thrusts of eqs 22-23 in the columns FR, FL."""
+        """Forward Euler (eqs 29-32) with the thrusts of eqs 22-23 in the columns FR, FL.
+
+        >>> run = KellyExplorer.simulate(KellyExplorer("fig03").setup({"t_final": 5}))
+        >>> list(run.columns), len(run)
+        (['t', 'x', 'y', 'u', 'v', 'theta', 'omega', 'FR', 'FL'], 501)
+        """
         return trajectory(setup)
 
     def make_canvas(self):
+        """A new `KellyCanvas`: the plan view, the fan thrusts and the distance to the target.
+
+        >>> canvas = KellyExplorer("fig03").make_canvas()
+        >>> type(canvas).__name__, canvas.grid, len(canvas.figure.axes)
+        ('KellyCanvas', 90, 3)
+        """
         return KellyCanvas()
 
     def title(self, setup) -> str:
+        """The figure's title: the paper's figure and the row.
+
+        >>> ex = KellyExplorer("fig03_alpha05")
+        >>> ex.title(ex.setup({}))
+        'Fig 3 (variant) (fig03_alpha05)'
+        """
         return f"{setup.row['figure']} ({self.experiment})"
 
     @staticmethod
     def summary(setup, run) -> str:
         """When the run first comes within ARRIVAL_RADIUS of the target, and how near it passes the
-        obstacles (rounded: what a batch run prints is the same on every machine)."""
+        obstacles (rounded: what a batch run prints is the same on every machine).
+
+        >>> KellyExplorer.summary(*KellyExplorer("fig02").run())
+        'reaches the target (within 0.5 m) at t = 215.3 s'
+        >>> KellyExplorer.summary(*KellyExplorer("fig03", t_final=5).run())
+        'does not reach the target (within 0.5 m) in 5 s; nearest an obstacle: 12.61 m'
+        """
         x, y, t = run["x"].to_numpy(), run["y"].to_numpy(), run["t"].to_numpy()
         k = arrival_index(distance_to(x, y, setup.target.position), ARRIVAL_RADIUS)
         text = (f"reaches the target (within {ARRIVAL_RADIUS:g} m) at t = {t[k]:.1f} s" if k is not None
@@ -97,5 +134,10 @@ def explore(experiment: str = "fig03", with_sliders: bool | None = None, **fixed
     α, C_a, ℓ_a, C_r, ℓ_r and the start that redraw it (`varp.explorers.panel.explore`).
 
     `with_sliders` True or False forces the choice (None: `varp.explorers.panel.interactive()`: sliders
-    at a frontend that runs the kernel with stdin on, as JupyterLab does); `fixed` as in the class."""
+    at a frontend that runs the kernel with stdin on, as JupyterLab does); `fixed` as in the class.
+
+    >>> explore("fig03", with_sliders=False, t_final=5)        # no sliders: the figure and its summary
+    does not reach the target (within 0.5 m) in 5 s; nearest an obstacle: 12.61 m
+    (not in a notebook, so nothing is drawn: KellyExplorer(...).figure(...) returns the Figure, e.g. to .savefig('explorer.png'))
+    """
     return P.explore(KellyExplorer(experiment, **fixed), with_sliders)

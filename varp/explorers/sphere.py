@@ -54,6 +54,14 @@ class SphereExplorer(P.Explorer):
         The row the explorer starts from ("fig17"): its values are the first figure's.
     **fixed
         Other columns fixed for every redraw (`mu=8`, `steps=3000`), checked as papermill overrides.
+
+    >>> ex = SphereExplorer("fig20b", steps=50)         # the barrier of three obstacles, 50 steps
+    >>> ex.defaults["lr_O"], ex.fixed, len(ex.run()[0].obstacles)
+    (0.07, {'steps': 50}, 3)
+    >>> ex.run(x0_lat=float("inf"))
+    Traceback (most recent call last):
+    ...
+    ValueError: x0_lat (the start's latitude, degrees) must be finite, got inf
     """
 
     def __init__(self, panel: str = "fig17", **fixed):
@@ -65,23 +73,52 @@ class SphereExplorer(P.Explorer):
         self.sliders = P.named_sliders(SLIDERS, list(self.defaults))
 
     def setup(self, overrides: dict):
+        """The `SphereSetup` of the panel with the table overrides `overrides` (`varp.mvarp.setups`).
+
+        >>> setup = SphereExplorer("fig15a").setup({"alpha": 2.0, "steps": 50})
+        >>> setup.alpha, setup.steps, setup.h, [round(float(c), 4) for c in setup.target.position]
+        (2.0, 50, 0.01, [0.7071, 0.7071, 0.0])
+        """
         return sphere_setup(self.panel, overrides, rows=self.rows)
 
     @staticmethod
     def simulate(setup):
-        """Eq 52 under the control field of eq 42, by the compiled loop."""
+        """Eq 52 under the control field of eq 42, by the compiled loop.
+
+        >>> run = SphereExplorer.simulate(SphereExplorer("fig15a").setup({"steps": 50}))
+        >>> list(run.columns), len(run)
+        (['step', 't', 'x1', 'x2', 'x3', 'v1', 'v2', 'v3'], 51)
+        """
         return trajectory(setup)
 
     def make_canvas(self):
+        """A new `SphereCanvas` with the arrival radius dotted on the distance panel.
+
+        >>> canvas = SphereExplorer("fig15a").make_canvas()
+        >>> type(canvas).__name__, canvas.grid, [float(y) for y in canvas.dist.lines[-1].get_ydata()]  # dotted
+        ('SphereCanvas', 160, [0.1, 0.1])
+        """
         return SphereCanvas(arrival_radius=ARRIVAL_RADIUS)
 
     def title(self, setup) -> str:
+        """The figure's title: the panel, its steps and its step size.
+
+        >>> ex = SphereExplorer("fig17", steps=300)
+        >>> ex.title(ex.setup(ex.fixed))
+        'fig17, 300 steps of h = 0.01'
+        """
         return f"{self.panel}, {setup.steps} steps of h = {setup.h:g}"
 
     @staticmethod
     def summary(setup, run) -> str:
         """The first step within ARRIVAL_RADIUS of the target, the distance left at the end and how
-        near it passes the obstacles (rounded, so that a batch run prints the same everywhere)."""
+        near it passes the obstacles (rounded, so that a batch run prints the same everywhere).
+
+        >>> SphereExplorer.summary(*SphereExplorer("fig15c", steps=300).run())
+        'reaches the target (within 0.1 rad) at step 82; distance at the end: 0.11 rad'
+        >>> SphereExplorer.summary(*SphereExplorer("fig20a", steps=300).run())
+        'does not reach the target (within 0.1 rad) in 300 steps; distance at the end: 1.25 rad; nearest an obstacle: 0.26 rad'
+        """
         k = first_arrival(run, setup.target.position, ARRIVAL_RADIUS, setup.manifold)
         d = distance_to(run, setup.target.position, setup.manifold)
         text = (f"reaches the target (within {ARRIVAL_RADIUS:g} rad) at step {k}" if k is not None
@@ -98,5 +135,10 @@ def explore(panel: str = "fig17", with_sliders: bool | None = None, **fixed):
     C_a, ℓ_a, C_r, ℓ_r and the start that redraw it (`varp.explorers.panel.explore`).
 
     `with_sliders` True or False forces the choice (None: `varp.explorers.panel.interactive()`: sliders
-    at a frontend that runs the kernel with stdin on, as JupyterLab does); `fixed` as in the class."""
+    at a frontend that runs the kernel with stdin on, as JupyterLab does); `fixed` as in the class.
+
+    >>> explore("fig15a", with_sliders=False, steps=50)        # no sliders: the figure and its summary
+    does not reach the target (within 0.1 rad) in 50 steps; distance at the end: 0.58 rad
+    (not in a notebook, so nothing is drawn: SphereExplorer(...).figure(...) returns the Figure, e.g. to .savefig('explorer.png'))
+    """
     return P.explore(SphereExplorer(panel, **fixed), with_sliders)

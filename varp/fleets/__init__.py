@@ -4,7 +4,6 @@ and `varp.mvarp.fleet`; this part holds the rest of a chapter:
 
     setups.py    data/fleet_experiments.csv -> ready-to-run fleets (walls of the arena included)
     metrics.py   the numbers the fleet claims use (worst robot, closest pair, mill order, fan limits)
-    sphere_loop.py  the S^2 fleet's steps for all agents at once (varp.mvarp.fleet.simulate, bit for bit)
     figures.py   plan views coloured by time, pair distance against time
     report.py    what notebook 08 calls: run, draw, judge, and the support over starts and headings
 """

@@ -46,7 +46,14 @@ def fleet_figure(run, setup, title: str, safety: float, claims=None, caption: st
     robots' paths from above, one colour per robot, a dot every t_f / 10 on each, starts as black
     dots, targets as stars, obstacles and walls as crosses; (b) the targets' surroundings over the last
     tenth of the run, magnified; (c) the smallest distance between two robots against time, with the
-    safety distance of `keeps_apart`."""
+    safety distance of `keeps_apart`.
+
+    >>> from varp.fleets.setups import fleet_setup
+    >>> setup = fleet_setup("fleet_swap", {"t_final": 10.0})
+    >>> fig = fleet_figure(setup.simulate(compiled_loop=False), setup, "a short swap", safety=0.5)
+    >>> [a.get_title(loc="left") for a in fig.axes][1:]
+    ['(b) the last 1 s', '(c) the two closest robots']
+    """
     n = setup.n
     Z = run[["x", "y"]].to_numpy().reshape(-1, n, 2)
     t = run["t"].to_numpy()[::n]
@@ -118,7 +125,14 @@ def fleet_figure(run, setup, title: str, safety: float, claims=None, caption: st
 def sphere_fleet_figure(run, setup, title: str, keep_apart: float, claims=None) -> Figure:
     """A header (the title with how many claims hold, one line per claim of `claims`), then (a) every
     agent's path in latitude and longitude; (b) each agent's distance to the target; (c) the closest
-    pair's distance, with the `keeps_apart` line (half the pair's l_r)."""
+    pair's distance, with the `keeps_apart` line (half the pair's l_r).
+
+    >>> from varp.fleets.setups import sphere_fleet_setup
+    >>> setup = sphere_fleet_setup("sphere_fleet", {"steps": 10})
+    >>> fig = sphere_fleet_figure(setup.simulate(), setup, "ten steps", keep_apart=0.025)
+    >>> [a.get_title(loc="left") for a in fig.axes][1:]
+    ['(b) every agent', '(c) the two closest agents']
+    """
     n = setup.n
     X = run[["x1", "x2", "x3"]].to_numpy().reshape(-1, n, 3)
     step = run["step"].to_numpy()[::n]

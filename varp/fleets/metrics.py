@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from ..kelly.metrics import arrival_index, distance_to, lateral_deviation, turns_about, wanted
+from ..trajectory import arrival_index, distance_to, lateral_deviation, turns_about, wanted
 from ..manifolds import Sphere
 from ..mvarp import fleet as mvarp_fleet
 from ..swarm.model import angular_momentum
@@ -40,7 +40,15 @@ SPHERE_METRICS = ("min_target_distance", "min_pair_distance", "min_pair_distance
 
 def metrics(run, setup, settings: dict, names=None) -> dict:
     """Every metric of data/fleet_claims.csv, from one run of `setup`; with `names`, only those
-    (the same numbers, bit for bit)."""
+    (the same numbers, bit for bit).
+
+    >>> from varp.fleets.setups import fleet_setup
+    >>> setup = fleet_setup("fleet_swap", {"t_final": 1.0})
+    >>> run = setup.simulate(compiled_loop=False)
+    >>> m = metrics(run, setup, {"arrival_radius": 0.5, "settle_time": 20.0}, names=["min_pair_distance", "max_excess"])
+    >>> {k: round(v, 6) for k, v in m.items()}      # 1 s in: still near the 8 m square's corners
+    {'min_pair_distance': 7.9705, 'max_excess': 0.0}
+    """
     names, want = wanted(names, METRICS)
     n = setup.n
     h = setup.h
@@ -108,7 +116,13 @@ def closest_pair(Z) -> float:
 
 def sphere_metrics(run, setup, names=None) -> dict:
     """The metrics of data/sphere_fleet_claims.csv from one S^2 fleet run: the worst agent's closest
-    approach to the target (rad) and the closest pair over the pair potential's l_r."""
+    approach to the target (rad) and the closest pair over the pair potential's l_r.
+
+    >>> from varp.fleets.setups import sphere_fleet_setup
+    >>> setup = sphere_fleet_setup("sphere_fleet", {"steps": 10})
+    >>> {k: round(v, 6) for k, v in sphere_metrics(setup.simulate(), setup).items()}
+    {'min_target_distance': 0.756989, 'min_pair_distance': 0.068011, 'min_pair_distance_over_lr': 1.360222}
+    """
     names, _ = wanted(names, SPHERE_METRICS)
     S2 = Sphere(2)
     n = setup.n

@@ -23,7 +23,6 @@ from ..mvarp import fleet as mvarp_fleet
 from ..paths import DATA
 from ..potentials import Source
 from ..tables import pick, read_table, spread, with_overrides
-from . import sphere_loop
 
 FLEET_TABLE = DATA / "fleet_experiments.csv"
 FLEET_SCHEMA = {
@@ -38,7 +37,12 @@ FLEET_SCHEMA = {
 
 @dataclass(frozen=True)
 class FleetSetup:
-    """A fleet ready to run: shared sources, each robot's own target, starts, headings, pair potential."""
+    """A fleet ready to run: shared sources, each robot's own target, starts, headings, pair potential.
+
+    >>> setup = fleet_setup("fleet_lone")
+    >>> setup.starts, setup.targets[0].position, round(math.degrees(setup.theta0[0]), 6)
+    (((0.0, 0.0),), (12.0, 12.0), 46.0)
+    """
 
     experiment: str
     row: dict
@@ -56,14 +60,30 @@ class FleetSetup:
 
     @property
     def n(self) -> int:
+        """How many robots.
+
+        >>> fleet_setup("fleet_mill").n
+        20
+        """
         return len(self.starts)
 
     @property
     def obstacles(self) -> tuple:
-        """The sources that repel: obstacles and walls (not the targets)."""
+        """The sources that repel: obstacles and walls (not the targets).
+
+        >>> setup = fleet_setup("fleet_arena")
+        >>> len(fleet_setup("fleet_barrier").obstacles), len(setup.obstacles), len(setup.walls)
+        (4, 54, 54)
+        """
         return tuple(s for s in self.sources if s.is_obstacle)
 
     def simulate(self, compiled_loop: bool = True):
+        """The fleet's run (`varp.kelly.fleet.simulate`): one row per robot and step.
+
+        >>> run = fleet_setup("fleet_swap", {"t_final": 0.1}).simulate(compiled_loop=False)
+        >>> run.shape, np.round(run[["x", "y"]].to_numpy()[-1], 6).tolist()    # 4 robots x 11 steps
+        ((44, 10), [-3.999826, 3.999832])
+        """
         Ca, la, Cr, lr = self.pair
         return fleet.simulate(self.sources, self.starts, self.theta0, self.alpha, self.t_final, self.h,
                               Ca_pair=Ca, la_pair=la, Cr_pair=Cr, lr_pair=lr, robot=self.robot,
@@ -72,12 +92,20 @@ class FleetSetup:
 
 
 def fleet_rows(path=FLEET_TABLE) -> dict:
-    """Every row of the fleet table, checked."""
+    """Every row of the fleet table, checked.
+
+    >>> sorted(fleet_rows())[:3]
+    ['fleet_arena', 'fleet_barrier', 'fleet_lone']
+    """
     return read_table(path, FLEET_SCHEMA, descriptive=("label",))
 
 
 def arena_walls(arena, step: float, Cr: float, lr: float) -> tuple:
-    """Wall sources every `step` metres round the rectangle (x0, x1, y0, y1), corners included."""
+    """Wall sources every `step` metres round the rectangle (x0, x1, y0, y1), corners included.
+
+    >>> [w.position for w in arena_walls((0.0, 2.0, 0.0, 1.0), 1.0, Cr=1.0, lr=0.3)]
+    [(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (2.0, 1.0), (1.0, 1.0), (0.0, 1.0)]
+    """
     x0, x1, y0, y1 = arena
     out = []
     for a, b in (((x0, y0), (x1, y0)), ((x1, y0), (x1, y1)), ((x1, y1), (x0, y1)), ((x0, y1), (x0, y0))):
@@ -88,7 +116,13 @@ def arena_walls(arena, step: float, Cr: float, lr: float) -> tuple:
 
 def fleet_setup(experiment: str, overrides: dict | None = None, path=FLEET_TABLE,
                 rows: dict | None = None) -> FleetSetup:
-    """Build one fleet row's set-up, every value checked (a bad one raises a ValueError naming it)."""
+    """Build one fleet row's set-up, every value checked (a bad one raises a ValueError naming it).
+
+    >>> fleet_setup("fleet_lone", {"starts_y": "0 1"}, path="fleets.csv", rows=fleet_rows())
+    Traceback (most recent call last):
+    ...
+    ValueError: fleets.csv (experiment fleet_lone): starts_x has 1 values but starts_y has 2
+    """
     row = pick(fleet_rows(path) if rows is None else rows, experiment, path)
     row, _ = with_overrides(row, FLEET_SCHEMA, overrides or {}, experiment)
     where = f"{path} (experiment {experiment})"
@@ -131,7 +165,12 @@ def fleet_setup(experiment: str, overrides: dict | None = None, path=FLEET_TABLE
 def formation_overrides(row: dict, values: dict) -> dict:
     """Overrides that redraw a row's formation (data/unstated_priors.csv, model fleet): its spacing
     about its centroid scaled by start_scale and turned by formation_turn_deg, every heading offset by
-    heading_offset_deg."""
+    heading_offset_deg.
+
+    >>> formation_overrides({"starts_x": (0.0, 2.0), "starts_y": (0.0, 0.0), "theta0_deg": (90.0, 90.0)},
+    ...                     {"start_scale": 2.0, "heading_offset_deg": 10.0})
+    {'starts_x': '-1.0 3.0', 'starts_y': '0.0 0.0', 'theta0_deg': '100.0 100.0'}
+    """
     P = np.column_stack([row["starts_x"], row["starts_y"]])
     c = P.mean(axis=0)
     a = math.radians(values.get("formation_turn_deg", 0.0))
@@ -154,7 +193,12 @@ SPHERE_FLEET_SCHEMA = {
 
 @dataclass(frozen=True)
 class SphereFleetSetup:
-    """A fleet on S^2 ready to run (`varp.mvarp.fleet`)."""
+    """A fleet on S^2 ready to run (`varp.mvarp.fleet`).
+
+    >>> setup = sphere_fleet_setup("sphere_fleet")
+    >>> setup.x0.shape, np.round(setup.x0[0], 6).tolist()     # six starts on S^2, the first at latitude -10
+    ((6, 3), [0.984808, 0.0, -0.173648])
+    """
 
     experiment: str
     row: dict
@@ -164,28 +208,45 @@ class SphereFleetSetup:
 
     @property
     def n(self) -> int:
+        """How many agents.
+
+        >>> sphere_fleet_setup("sphere_fleet").n
+        6
+        """
         return len(self.x0)
 
-    def simulate(self, batched: bool = True):
-        """The fleet's run (`varp.mvarp.fleet.simulate`); `batched`: by its all-agents-at-once twin
-        `varp.fleets.sphere_loop.simulate` (the same numbers, bit for bit), the reference where the
-        twin declines (a state the reference refuses, which it then names)."""
+    def simulate(self):
+        """The fleet's run (`varp.mvarp.fleet.simulate`: every agent per step at once).
+
+        >>> run = sphere_fleet_setup("sphere_fleet", {"steps": 10}).simulate()
+        >>> run.shape, sorted(set(run["agent"]))                     # 6 agents x 11 steps
+        ((66, 9), [0, 1, 2, 3, 4, 5])
+        """
         r = self.row
-        args = (Sphere(2), [self.target], self.x0, self.v0, r["alpha"], r["mu"], r["steps"], r["h"])
-        pair = dict(Ca_pair=r["Ca_pair"], la_pair=r["la_pair"], Cr_pair=r["Cr_pair"], lr_pair=r["lr_pair"])
-        run = sphere_loop.simulate(*args, **pair) if batched else None
-        return mvarp_fleet.simulate(*args, **pair) if run is None else run
+        return mvarp_fleet.simulate(Sphere(2), [self.target], self.x0, self.v0, r["alpha"], r["mu"], r["steps"],
+                                    r["h"], Ca_pair=r["Ca_pair"], la_pair=r["la_pair"], Cr_pair=r["Cr_pair"],
+                                    lr_pair=r["lr_pair"])
 
 
 def sphere_fleet_rows(path=SPHERE_FLEET_TABLE) -> dict:
-    """Every row of the S^2 fleet table, checked."""
+    """Every row of the S^2 fleet table, checked.
+
+    >>> list(sphere_fleet_rows()), sphere_fleet_rows()["sphere_fleet"]["starts_lon"]
+    (['sphere_fleet'], (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    """
     return read_table(path, SPHERE_FLEET_SCHEMA, descriptive=("label",))
 
 
 def sphere_fleet_setup(experiment: str, overrides: dict | None = None, path=SPHERE_FLEET_TABLE,
                        rows: dict | None = None) -> SphereFleetSetup:
     """Build a row of data/sphere_fleet_experiments.csv: starts in degrees, each v0 aimed `aim_deg`
-    off the direction of the target (as notebook 04's set-ups)."""
+    off the direction of the target (as notebook 04's set-ups).
+
+    >>> sphere_fleet_setup("sphere_fleet", {"aim_deg": "10 10"}, path="s2.csv", rows=sphere_fleet_rows())
+    Traceback (most recent call last):
+    ...
+    ValueError: s2.csv (experiment sphere_fleet): starts_lat, starts_lon and aim_deg must hold one value per agent (6)
+    """
     row = pick(sphere_fleet_rows(path) if rows is None else rows, experiment, path)
     row, _ = with_overrides(row, SPHERE_FLEET_SCHEMA, overrides or {}, experiment)
     n = len(row["starts_lat"])
@@ -207,7 +268,12 @@ def sphere_fleet_setup(experiment: str, overrides: dict | None = None, path=SPHE
 def spacing_overrides(row: dict, values: dict) -> dict:
     """Overrides that redraw an S^2 fleet's unstated values (data/unstated_priors.csv, model
     sphere_fleet): the agents' spacing along their start meridian about its middle times
-    start_spacing, every aim turned by aim_offset_deg, and mu."""
+    start_spacing, every aim turned by aim_offset_deg, and mu.
+
+    >>> spacing_overrides({"starts_lat": (-10.0, 0.0, 10.0), "aim_deg": (10.0, 10.0, 10.0)},
+    ...                   {"start_spacing": 0.5, "aim_offset_deg": 5.0, "mu": 2.0})
+    {'starts_lat': (-5.0, 0.0, 5.0), 'aim_deg': (15.0, 15.0, 15.0), 'mu': 2.0}
+    """
     lats = row["starts_lat"]
     mid = sum(lats) / len(lats)
     return {"starts_lat": tuple(mid + values["start_spacing"] * (a - mid) for a in lats),

@@ -36,11 +36,13 @@ from numba import njit
 
 from .. import batch as B
 from ..checks import non_finite_state, positive
-from ..potentials import check_sources, exponential_only, slope_columns
+from ..potentials import check_sources, exponential_only, slope, slope_columns
 from . import model
 from .setups import KellySetup
 
-# The thrust law and the plant are written once, in varp.kelly.model; the loops compile them.
+# The thrust law and the plant are written once, in varp.kelly.model, and the slope of the potential
+# in varp.potentials; the loops compile them.
+_slope = njit(cache=True, nogil=True)(slope)
 _thrusts = njit(cache=True, nogil=True)(model.thrusts_from_gradient)
 _plant = njit(cache=True, nogil=True)(model.plant_rates)
 
@@ -52,7 +54,7 @@ VARY = ("start_x", "start_y", "theta0_deg", "u0", "v0", "omega0", "alpha",
 _SUMMARY = ("arrival_step", "collision_step", "last_step", "min_target_distance",
             "min_obstacle_distance", "peak_thrust", "x", "y", "u", "v", "theta", "omega")
 # Columns of a trajectory's source table; source 0 is the target. A term whose magnitude is 0 has
-# coefficient 0 and is skipped, so its length is never used.
+# coefficient 0 and length 1 (`potentials.slope_columns`), so it adds an exact 0.
 #   (q_x, q_y, C_a/l_a, l_a, -C_r/l_r, l_r)            as varp.potentials.planar_terms
 
 
@@ -75,12 +77,7 @@ def _kelly_field(src, x, y):
             d_obstacle = d
         if d == 0.0:      # at a source: no direction, no force (as potentials.planar_gradient)
             continue
-        slope = 0.0       # dV/dd = (C_a/l_a) e^{-d/l_a} - (C_r/l_r) e^{-d/l_r}
-        if src[j, 2] != 0.0:
-            slope += src[j, 2] * math.exp(-d / src[j, 3])
-        if src[j, 4] != 0.0:
-            slope += src[j, 4] * math.exp(-d / src[j, 5])
-        f = slope / d
+        f = _slope(d, src[j, 2], src[j, 3], src[j, 4], src[j, 5]) / d    # dV/dd / d, varp.potentials.slope
         gx += f * dx
         gy += f * dy
     return gx, gy, d_target, d_obstacle
@@ -97,7 +94,7 @@ def _kelly_rates(gx, gy, alpha, m, mu, J, psi, r_f, u, v, th, om):
 
 
 @njit(cache=True, nogil=True)
-def _kelly_stage(src, alpha, m, mu, J, psi, r_f, x, y, u, v, th, om):
+def kelly_stage(src, alpha, m, mu, J, psi, r_f, x, y, u, v, th, om):
     """The rates of eq 5 at a state (an RK4 stage)."""
     g = _kelly_field(src, x, y)
     return _kelly_rates(g[0], g[1], alpha, m, mu, J, psi, r_f, u, v, th, om)
@@ -108,11 +105,11 @@ def _kelly_step(src, alpha, m, mu, J, psi, r_f, h, rk4, x, y, u, v, th, om, r):
     """One step from the state, `r` its rates: forward Euler (eqs 29-32) or classical RK4."""
     if not rk4:
         return (x + h * r[0], y + h * r[1], u + h * r[2], v + h * r[3], th + h * r[4], om + h * r[5])
-    b = _kelly_stage(src, alpha, m, mu, J, psi, r_f, x + 0.5 * h * r[0], y + 0.5 * h * r[1],
+    b = kelly_stage(src, alpha, m, mu, J, psi, r_f, x + 0.5 * h * r[0], y + 0.5 * h * r[1],
                      u + 0.5 * h * r[2], v + 0.5 * h * r[3], th + 0.5 * h * r[4], om + 0.5 * h * r[5])
-    c = _kelly_stage(src, alpha, m, mu, J, psi, r_f, x + 0.5 * h * b[0], y + 0.5 * h * b[1],
+    c = kelly_stage(src, alpha, m, mu, J, psi, r_f, x + 0.5 * h * b[0], y + 0.5 * h * b[1],
                      u + 0.5 * h * b[2], v + 0.5 * h * b[3], th + 0.5 * h * b[4], om + 0.5 * h * b[5])
-    d = _kelly_stage(src, alpha, m, mu, J, psi, r_f, x + h * c[0], y + h * c[1],
+    d = kelly_stage(src, alpha, m, mu, J, psi, r_f, x + h * c[0], y + h * c[1],
                      u + h * c[2], v + h * c[3], th + h * c[4], om + h * c[5])
     w = h / 6.0
     return (x + w * (r[0] + 2.0 * b[0] + 2.0 * c[0] + d[0]), y + w * (r[1] + 2.0 * b[1] + 2.0 * c[1] + d[1]),
@@ -182,7 +179,7 @@ def _kelly_record(state0, alpha, src, robot, h, steps, rk4, out):
     a = alpha[0]
     src0 = src[0]
     for n in range(steps + 1):
-        r = _kelly_stage(src0, a, m, mu, J, psi, r_f, x, y, u, v, th, om)
+        r = kelly_stage(src0, a, m, mu, J, psi, r_f, x, y, u, v, th, om)
         out[n, 0] = n * h
         out[n, 1] = x
         out[n, 2] = y
@@ -231,12 +228,7 @@ def fleet_record(state0, alpha, src, pair, robot, h, steps, out):
                     d = math.sqrt(dx * dx + dy * dy)
                     if d == 0.0:
                         continue
-                    slope = 0.0
-                    if pair[0] != 0.0:
-                        slope += pair[0] * math.exp(-d / pair[1])
-                    if pair[2] != 0.0:
-                        slope += pair[2] * math.exp(-d / pair[3])
-                    f = slope / d
+                    f = _slope(d, pair[0], pair[1], pair[2], pair[3]) / d
                     px += f * dx
                     py += f * dy
                 gx += px

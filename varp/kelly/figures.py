@@ -15,7 +15,7 @@ from matplotlib.patches import Circle
 from ..figures import (OKABE_ITO, PAGE_HEIGHT, PAGE_WIDTH, header, joined_legend, potential_colorbar, potential_scale,
                        styled)
 from ..potentials import potential
-from .metrics import unwrapped
+from ..trajectory import unwrapped
 
 TARGET_COLOUR = OKABE_ITO["blue"]
 OBSTACLE_COLOUR = "#8c3b0a"      # the potential's brown spikes
@@ -69,7 +69,17 @@ def obstacle_names(setup, base=None) -> list:
 
 def plan_view(ax, run, setup, extent, V=None, names=None, base=None):
     """The trajectory seen from above, with equipotentials, the target and the obstacles (a switched-off
-    one, C_r^O = 0, hollow); a variant's base run under it in grey."""
+    one, C_r^O = 0, hollow); a variant's base run under it in grey.
+
+    >>> from varp.kelly.setups import kelly_setup
+    >>> setup = kelly_setup("fig03", {"t_final": 1.0})
+    >>> ax = Figure().add_subplot()
+    >>> plan_view(ax, setup.simulate(), setup, (-2.0, 14.0, -2.0, 14.0))
+    >>> [label.split(" (")[0] for label in ax.get_legend_handles_labels()[1]]
+    ['trajectory', 'start', 'target', 'obstacle']
+    >>> [t.get_text() for t in ax.texts], [float(v) for v in ax.get_xlim()], len(ax.patches)   # O1's l_r circle
+    (['O1'], [-2.0, 14.0], 1)
+    """
     if V is not None:
         X, Y, Z = V
         ax.contour(X, Y, Z, levels=15, colors="0.82", linewidths=0.5)
@@ -107,7 +117,17 @@ def _circle(centre, radius, live=True):
 def orbit_zoom(ax, run, setup, arrival_time=None) -> tuple:
     """The target's surroundings magnified: the orbit after arrival (the last tenth of the run if the
     robot never arrives), which the target's marker hides at the plan view's scale. Returns the
-    zoomed square (x0, x1, y0, y1)."""
+    zoomed square (x0, x1, y0, y1).
+
+    >>> import pandas as pd
+    >>> from varp.kelly.setups import kelly_setup
+    >>> t = np.linspace(0.0, 10.0, 101)                  # an orbit of radius 0.2 m round the target
+    >>> run = pd.DataFrame({"t": t, "x": 12.0 + 0.2 * np.cos(t), "y": 12.0 + 0.2 * np.sin(t)})
+    >>> ax = Figure().add_subplot()
+    >>> box = orbit_zoom(ax, run, kelly_setup("fig03"), arrival_time=5.0)
+    >>> [round(float(b), 6) for b in box], ax.get_title().split()
+    ([11.75, 12.25, 11.75, 12.25], ['after', 'arrival,', 'magnified'])
+    """
     t, x, y = run["t"].to_numpy(), run["x"].to_numpy(), run["y"].to_numpy()
     arrived = _arrived(arrival_time)
     after = t >= (arrival_time if arrived else t[-1] - 0.1 * (t[-1] - t[0]))
@@ -133,7 +153,15 @@ def orbit_zoom(ax, run, setup, arrival_time=None) -> tuple:
 
 def surface_view(ax, run, setup, V):
     """The potential V as a 3D surface, the trajectory in red on it over the target's blue pit and
-    under the obstacles' brown spikes."""
+    under the obstacles' brown spikes.
+
+    >>> from varp.kelly.setups import kelly_setup
+    >>> setup = kelly_setup("fig02", {"t_final": 1.0})
+    >>> ax = Figure().add_subplot(projection="3d")
+    >>> cmap, norm = surface_view(ax, setup.simulate(), setup, _surface_grid(setup, (-2.0, 14.0, -2.0, 14.0), n=11))
+    >>> cmap.name, round(float(norm.vmin), 3), round(float(norm.vmax), 3), len(ax.lines)
+    ('varp_potential_pit', -3.572, 0.0, 1)
+    """
     X, Y, Z = V
     cmap, norm = potential_scale(Z, centre=0.0)    # eq 4's far field, V -> 0, is white
     ax.plot_surface(X, Y, Z, cmap=cmap, norm=norm, rstride=1, cstride=1, linewidth=0,
@@ -180,6 +208,13 @@ def control_panels(axes, run, arrival_time=None, window=None, base=None, differe
     θ is drawn in [0, 2π) as the paper draws it, up to arrival: after it the robot spins round the
     target and the wrapped curve would fill the panel, so the panel says how many turns follow
     instead (row (c) shows ten seconds of them).
+
+    >>> from varp.kelly.setups import kelly_setup
+    >>> run = kelly_setup("fig03", {"t_final": 1.0}).simulate()
+    >>> axes = Figure().subplots(1, 3)
+    >>> control_panels(axes, run.assign(distance=np.hypot(run["x"] - 12.0, run["y"] - 12.0)), difference=True)
+    >>> [ax.get_ylabel() for ax in axes], axes[0].get_legend_handles_labels()[1]
+    (['fan thrust (N)', 'θ (rad)', 'distance to target (m)'], ['$F_R$', '$F_L$', '$F_R - F_L$'])
     """
     ax_f, ax_th, ax_d = axes
     t = run["t"].to_numpy()
@@ -263,7 +298,14 @@ def kelly_figure(run, setup, title: str, extent, arrival_time=None, subtitle: st
     `names` the obstacles' labels (`obstacle_names`); `read` the metrics any claim reads of this run
     (`varp.claims.metrics_read`): the thrust panels draw F_R - F_L where one does, and `mean_thrust`
     (the run's and the base's metric, where a claim reads it);
-    `settings` the metrics' settings, whose arrival radius and settling time the distance panels draw."""
+    `settings` the metrics' settings, whose arrival radius and settling time the distance panels draw.
+
+    >>> from varp.kelly.setups import kelly_setup
+    >>> setup = kelly_setup("fig03", {"t_final": 1.0})
+    >>> fig = kelly_figure(setup.simulate(), setup, "Fig 3", (-2.0, 14.0, -2.0, 14.0))
+    >>> len(fig.axes), [sub._suptitle.get_text() for sub in fig.subfigs[1].subfigs]
+    (10, ['(a) Target approaching', '(b) Control figures', "(c) The run's last 10 s, magnified"])
+    """
     fig = Figure(figsize=(PAGE_WIDTH, PAGE_HEIGHT), layout="constrained")
     body = header(fig, title, subtitle, claims, source)
     top, middle, bottom = body.subfigures(3, 1, height_ratios=[1.3, 1, 1], hspace=0.0)

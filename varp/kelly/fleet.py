@@ -51,7 +51,17 @@ def _per_agent(name: str, value, n: int) -> np.ndarray:
 
 def check_fleet(sources, starts, theta0, alpha, t_final, h, Ca_pair, la_pair, Cr_pair, lr_pair,
                 u0=0.0, v0=0.0, omega0=0.0, robot: Robot = KELLY, own_sources=None) -> dict:
-    """Every input of a fleet run, checked before any step: a ValueError names the bad one."""
+    """Every input of a fleet run, checked before any step: a ValueError names the bad one.
+
+    >>> target = [Source((5.0, 0.0), Ca=4.0, la=5.0)]
+    >>> c = check_fleet(target, [(0.0, 1.0), (0.0, -1.0)], [0.0, 0.0], 0.2, 1.0, 0.01, 0.0, 1.0, 1.0, 0.5)
+    >>> c["steps"], c["active"], c["theta0"].tolist(), c["u0"].tolist()
+    (100, True, [0.0, 0.0], [0.0, 0.0])
+    >>> check_fleet(target, [(0.0, 1.0), (0.0, -1.0)], [0.0], 0.2, 1.0, 0.01, 0.0, 1.0, 1.0, 0.5)
+    Traceback (most recent call last):
+    ...
+    ValueError: theta0 must hold one heading per robot: 2 starts, got theta0 = [0.0]
+    """
     sources = check_sources(sources, dim=2)
     if not isinstance(robot, Robot):
         raise ValueError(f"robot must be a varp.kelly.Robot, got {robot!r}")
@@ -134,6 +144,14 @@ def simulate(sources, starts, theta0, alpha: float, t_final: float, h: float = 0
     pandas.DataFrame
         t agent x y u v theta omega FR FL, one row per robot and step ((steps + 1) N rows, by step
         then robot), theta wrapped to [0, 2 pi).
+
+    >>> target, starts = [Source((5.0, 0.0), Ca=4.0, la=5.0)], [(0.0, 1.0), (0.0, -1.0)]
+    >>> apart = simulate(target, starts, [0.0, 0.0], 0.2, 1.0, Cr_pair=1.0, lr_pair=0.5)
+    >>> alone = simulate(target, starts, [0.0, 0.0], 0.2, 1.0, Cr_pair=0.0, lr_pair=0.5)
+    >>> list(apart.columns)
+    ['t', 'agent', 'x', 'y', 'u', 'v', 'theta', 'omega', 'FR', 'FL']
+    >>> round(float(pair_distance(apart)[-1]), 6), round(float(pair_distance(alone)[-1]), 6)  # repelled
+    (1.99997, 1.999914)
     """
     c = check_fleet(sources, starts, theta0, alpha, t_final, h, Ca_pair, la_pair, Cr_pair, lr_pair,
                     u0, v0, omega0, robot, own_sources)
@@ -150,7 +168,8 @@ def simulate(sources, starts, theta0, alpha: float, t_final: float, h: float = 0
             raise non_finite_state("kelly.fleet.simulate", int(failed), {"step": int(failed)})
         return _table(out, h)
     terms = [planar_terms(c["sources"] + own) for own in c["own"]]
-    pair_terms = c["pair"].terms() if c["active"] else ()
+    p = c["pair"]
+    pair_terms = tuple(float(k) for k in slope_columns(p.Ca, p.la, p.Cr, p.lr)) if c["active"] else ()
     states = [tuple(row) for row in state0]
     for k in range(steps + 1):
         rates = []
@@ -176,7 +195,18 @@ def simulate(sources, starts, theta0, alpha: float, t_final: float, h: float = 0
 
 
 def agent(run: pd.DataFrame, i: int) -> pd.DataFrame:
-    """Robot i's rows of a fleet run, as the table `varp.kelly.simulate` returns."""
+    """Robot i's rows of a fleet run, as the table `varp.kelly.simulate` returns.
+
+    >>> from varp.kelly.model import simulate as simulate_one
+    >>> target = [Source((5.0, 0.0), Ca=4.0, la=5.0)]
+    >>> run = simulate(target, [(0.0, 1.0), (0.0, -1.0)], [0.0, 0.0], 0.2, 1.0, Cr_pair=0.0, lr_pair=0.5)
+    >>> agent(run, 1).equals(simulate_one(target, (0.0, -1.0), 0.0, 0.2, 1.0))   # no pair term: alone
+    True
+    >>> agent(run, 2)
+    Traceback (most recent call last):
+    ...
+    ValueError: the run has no robot 2; it has [0, 1]
+    """
     rows = run[run["agent"] == i]
     if rows.empty:
         raise ValueError(f"the run has no robot {i!r}; it has {sorted(set(run['agent'].astype(int)))}")
@@ -184,7 +214,15 @@ def agent(run: pd.DataFrame, i: int) -> pd.DataFrame:
 
 
 def pair_distance(run: pd.DataFrame) -> np.ndarray:
-    """The smallest distance between two robots at each step (inf for a lone robot)."""
+    """The smallest distance between two robots at each step (inf for a lone robot).
+
+    >>> target = [Source((5.0, 0.0), Ca=4.0, la=5.0)]
+    >>> run = simulate(target, [(0.0, 1.0), (0.0, -1.0)], [0.0, 0.0], 0.2, 0.02, Cr_pair=1.0, lr_pair=0.5)
+    >>> pair_distance(run).round(6).tolist()
+    [2.0, 2.0, 2.0]
+    >>> pair_distance(simulate(target, [(0.0, 1.0)], [0.0], 0.2, 0.02, Cr_pair=1.0, lr_pair=0.5)).tolist()
+    [inf, inf, inf]
+    """
     n = int(run["agent"].max()) + 1
     Z = run[["x", "y"]].to_numpy().reshape(-1, n, 2)
     if n < 2:

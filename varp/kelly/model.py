@@ -63,6 +63,13 @@ class Robot:
     r_f  : half the distance between the fans, 0.124 m
     F_max: the most one fan can push, 4.5 N (the law does not clip to it: notebook 03 shows the
            thrusts it commands, negative ones and beyond F_max included)
+
+    >>> Robot()
+    Robot(m=5.15, mu=4.5, J=0.5, psi=0.064, r_f=0.124, F_max=4.5)
+    >>> Robot(m=0.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: Robot.m must be > 0, got 0.0
     """
 
     m: float = 5.15
@@ -79,7 +86,15 @@ class Robot:
             nonnegative(f"Robot.{name}", getattr(self, name))
 
     def with_(self, **changes) -> "Robot":
-        """A copy with some constants changed, e.g. ``KELLY.with_(psi=0.0)``."""
+        """A copy with some constants changed, e.g. ``KELLY.with_(psi=0.0)``.
+
+        >>> KELLY.with_(psi=0.0)
+        Robot(m=5.15, mu=4.5, J=0.5, psi=0.0, r_f=0.124, F_max=4.5)
+        >>> KELLY.with_(mu=-1.0)
+        Traceback (most recent call last):
+        ...
+        ValueError: Robot.mu must be >= 0, got -1.0
+        """
         return replace(self, **changes)
 
 
@@ -87,7 +102,13 @@ KELLY = Robot()
 
 
 def wrap_angle(theta):
-    """theta wrapped to [0, 2 pi), as the paper's orientation plots show it."""
+    """theta wrapped to [0, 2 pi), as the paper's orientation plots show it.
+
+    >>> np.round(wrap_angle([-np.pi / 2, 3 * np.pi]), 6).tolist()
+    [4.712389, 3.141593]
+    >>> float(wrap_angle(-1e-20))          # mod gives 2 pi here; wrapped to 0
+    0.0
+    """
     w = np.mod(theta, TWO_PI)
     return np.where(w >= TWO_PI, 0.0, w)  # mod of a tiny negative number rounds up to 2 pi
 
@@ -115,6 +136,9 @@ def plant_rates(u, v, omega, FR, FL, cos_theta, sin_theta, m, mu, J, psi, r_f):
 
     Plain arithmetic, like `thrusts_from_gradient`: the step loops, numpy and the compiled batch
     loops all use this one function.
+
+    >>> plant_rates(0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, m=1.0, mu=0.0, J=1.0, psi=0.0, r_f=0.5)
+    (0.0, 0.0, 1.0, 0.0, 0.0, 0.5)
     """
     push = FR + FL
     return (u, v, (-mu * u + push * cos_theta) / m, (-mu * v + push * sin_theta) / m, omega,
@@ -149,7 +173,13 @@ def fan_thrusts(sources, x: float, y: float, theta: float, alpha: float) -> tupl
 
 
 def derivatives(terms, alpha: float, robot: Robot, state):
-    """Right-hand side of eq 5 under the VARP law: d/dt (x, y, u, v, theta, Omega), and F_R, F_L."""
+    """Right-hand side of eq 5 under the VARP law: d/dt (x, y, u, v, theta, Omega), and F_R, F_L.
+
+    >>> terms = planar_terms([Source((10.0, 0.0), Ca=4.0, la=5.0)])
+    >>> rate, FR, FL = derivatives(terms, 0.2, KELLY, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    >>> [round(r, 6) for r in rate], round(FR, 6), round(FL, 6)     # at rest, pushed straight ahead
+    ([0.0, 0.0, 0.059858, 0.0, 0.0, 0.0], 0.154134, 0.154134)
+    """
     x, y, u, v, th, om = state
     gx, gy = planar_gradient(terms, x, y)
     c = math.cos(th)
@@ -159,7 +189,16 @@ def derivatives(terms, alpha: float, robot: Robot, state):
 
 
 def check_start(sources, start) -> tuple[float, float]:
-    """The start point as floats; raise if it sits exactly on an obstacle (distance 0)."""
+    """The start point as floats; raise if it sits exactly on an obstacle (distance 0).
+
+    >>> obstacle = Source((1.0, 1.0), Cr=1.0, lr=0.5)
+    >>> check_start([obstacle], (0, 2))
+    (0.0, 2.0)
+    >>> check_start([obstacle], (1.0, 1.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: start (1.0, 1.0) is inside obstacle sources[0] (distance 0), where its repulsion has no direction
+    """
     x0, y0 = finite_vector("start", start, dim=2)
     for i, s in enumerate(sources):
         if s.is_obstacle and s.position == (x0, y0):
@@ -169,7 +208,15 @@ def check_start(sources, start) -> tuple[float, float]:
 
 
 def n_steps(t_final: float, h: float) -> int:
-    """Number of steps of size h covering [0, t_final] (t_final/h rounded to a whole number)."""
+    """Number of steps of size h covering [0, t_final] (t_final/h rounded to a whole number).
+
+    >>> n_steps(1.0, 0.01), n_steps(0.999999, 0.01)
+    (100, 100)
+    >>> n_steps(0.004, 0.01)
+    Traceback (most recent call last):
+    ...
+    ValueError: t_final = 0.004 is shorter than one step h = 0.01
+    """
     n = step_count(t_final, h, "t_final / h")
     if n < 1:
         raise ValueError(f"t_final = {t_final!r} is shorter than one step h = {h!r}")
@@ -203,7 +250,11 @@ def check_step(h: float, robot: Robot, method: str = "euler") -> float:
 
 def check_run(t_final: float, h: float, robot: Robot, method: str = "euler") -> int:
     """The number of steps of a run of t_final at step h, once the step is stable (`check_step`) and
-    the run's table fits in memory (`varp.checks.check_memory`)."""
+    the run's table fits in memory (`varp.checks.check_memory`).
+
+    >>> check_run(1.0, 0.01, KELLY), check_run(60.0, 0.01, KELLY, "rk4")
+    (100, 6000)
+    """
     steps = n_steps(positive("t_final", t_final), check_step(h, robot, method))
     check_memory("t_final / h", steps, (steps + 1) * len(COLUMNS) * 8 * 2,
                  f"the run's table of {len(COLUMNS)} columns per step")
@@ -264,6 +315,18 @@ def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: flo
     pandas.DataFrame
         One row per step, initial state included: t x y u v theta omega FR FL, with theta wrapped
         to [0, 2 pi) and FR, FL the thrusts commanded at that row's state.
+
+    >>> target = [Source((10.0, 0.0), Ca=4.0, la=5.0)]          # straight ahead: no turn
+    >>> run = simulate(target, (0.0, 0.0), 0.0, alpha=0.2, t_final=1.0)
+    >>> run.shape, round(float(run["x"].iloc[-1]), 6), float(run["y"].abs().max())
+    ((101, 9), 0.022708, 0.0)
+    >>> run = simulate(target, (0.0, 0.0), 0.0, alpha=0.2, t_final=1.0, method="rk4")
+    >>> round(float(run["x"].iloc[-1]), 6)
+    0.022834
+    >>> simulate(target, (0.0, 0.0), 0.0, alpha=0.2, t_final=1.0, method="rk2")
+    Traceback (most recent call last):
+    ...
+    ValueError: method must be one of ('euler', 'rk4'), got 'rk2'
     """
     sources = check_sources(sources, dim=2)
     if not isinstance(robot, Robot):

@@ -1,6 +1,6 @@
-"""What notebook 03 calls: run an experiment of Figures 2-14, draw it, save it, judge its claims;
-and the placement study (`placement_robustness`): do the verdicts of Figs 3 and 6-10 survive moving
-their obstacles a little?
+"""What notebook 03 calls: run an experiment of Figures 2-14, draw it, save it, judge its claims. (The
+placement study, whether the verdicts of Figs 3 and 6-10 survive moving their obstacles a little, is
+`varp.studies.placement`.)
 
 >>> report = KellyReport(experiment="fig02", figures_dir=None)
 >>> report.is_selected("fig02"), report.is_selected("fig03")
@@ -9,12 +9,9 @@ their obstacles a little?
 
 from __future__ import annotations
 
-from dataclasses import replace
-
-import numpy as np
 import pandas as pd
 
-from ..claims import CLAIM_TABLES, ClaimsReport, claims_for, evaluate, metrics_read, read_claims, references, support_table
+from ..claims import CLAIM_TABLES, ClaimsReport, claims_for, evaluate, metrics_read, read_claims, references
 from ..figures import OVERRIDDEN_NOTE, caption_line, marks, parameter_text, radians_text, symbols
 from ..saving import save_paper_figure
 from ..paths import DATA
@@ -158,29 +155,3 @@ def caption_parameters(row: dict) -> str:
     if row.get("overridden"):
         text += " " + OVERRIDDEN_NOTE
     return text
-
-
-def placement_robustness(report: KellyReport, experiments, perturbations) -> pd.DataFrame:
-    """Do an experiment's verdicts survive moving its obstacles a little?
-
-    Each perturbation (scale, dx, dy) scales the obstacles' offsets from their centroid by `scale`
-    (a barrier's spacing; nothing for a single obstacle) and then moves them all by (dx, dy) metres;
-    every claim of the experiment is judged on the moved run (a reference experiment keeps the
-    table's run). Returns one row per claim: the perturbed runs, the share in which the claim holds
-    and its Wilson 95 % interval.
-    """
-    held = {}
-    for exp in experiments:
-        setup = report.setup(exp)
-        mine = claims_for(report.claims, exp)
-        P = np.array([o.position for o in setup.obstacles])
-        centre = P.mean(axis=0)
-        found = {e: report.metrics(e) for e in references(mine)}   # the references keep the table's runs
-        for scale, dx, dy in perturbations:
-            Q = centre + (P - centre) * scale + np.array([dx, dy])
-            moved = replace(setup, obstacles=tuple(replace(o, position=(float(q[0]), float(q[1])))
-                                                   for o, q in zip(setup.obstacles, Q)))
-            found[exp] = metrics(trajectory(moved), moved, report.settings)
-            for r in evaluate(mine, found).itertuples():
-                held.setdefault((exp, r.claim), []).append(r.verdict == "holds")
-    return support_table(held)

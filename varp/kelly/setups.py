@@ -46,7 +46,12 @@ KELLY_DESCRIPTIVE = ("figure", "label")
 
 @dataclass(frozen=True)
 class KellySetup:
-    """A Kelly-robot experiment ready to run: sources, initial state, robot, and its table row."""
+    """A Kelly-robot experiment ready to run: sources, initial state, robot, and its table row.
+
+    >>> setup = kelly_setup("fig03")
+    >>> setup.start, round(setup.theta0, 6), setup.t_final, setup.robot.mu, setup.robot.psi
+    ((0.0, 0.0), 0.802851, 300.0, 4.5, 0.064)
+    """
 
     experiment: str
     row: dict
@@ -66,17 +71,32 @@ class KellySetup:
 
     @property
     def sources(self) -> tuple:
+        """The target, then the obstacles.
+
+        >>> [(s.position, s.is_obstacle) for s in kelly_setup("fig03").sources]
+        [((12.0, 12.0), False), ((10.0, 8.0), True)]
+        """
         return (self.target, *self.obstacles)
 
     def simulate(self):
-        """Run `varp.kelly.model.simulate` on this set-up (forward Euler, eqs 29-32, unless `method`)."""
+        """Run `varp.kelly.model.simulate` on this set-up (forward Euler, eqs 29-32, unless `method`).
+
+        >>> run = kelly_setup("fig03", {"t_final": 1.0}).simulate()
+        >>> run.shape, round(float(run["x"].iloc[-1]), 6), round(float(run["y"].iloc[-1]), 6)
+        ((101, 9), 0.011606, 0.012018)
+        """
         return model.simulate(self.sources, self.start, self.theta0, self.alpha, self.t_final, self.h,
                               u0=self.u0, v0=self.v0, omega0=self.omega0, robot=self.robot,
                               method=self.method)
 
 
 def kelly_rows(path=KELLY_TABLE) -> dict:
-    """All rows of the Kelly table, checked."""
+    """All rows of the Kelly table, checked.
+
+    >>> rows = kelly_rows()
+    >>> len(rows), rows["fig03"]["label"], rows["fig03"]["obstacles_x"], rows["fig03"]["Cr_O"]
+    (22, 'single obstacle and target', (10.0,), (3.0,))
+    """
     return read_table(path, KELLY_SCHEMA, descriptive=KELLY_DESCRIPTIVE)
 
 
@@ -86,6 +106,14 @@ def kelly_setup(experiment: str, overrides: dict | None = None, path=KELLY_TABLE
 
     Every value is checked before anything runs: a bad override or cell raises a ValueError that
     names it. `rows` (the table as `kelly_rows` read it) spares re-reading the file in a batch of runs.
+
+    >>> setup = kelly_setup("fig03", {"alpha": 0.5, "t_final": None})    # None: the table's value
+    >>> setup.alpha, setup.t_final, setup.overrides
+    (0.5, 300.0, {'alpha': 0.5})
+    >>> kelly_setup("fig03", {"t_final": "x"})
+    Traceback (most recent call last):
+    ...
+    ValueError: parameter t_final (experiment fig03): 'x' is not a number
     """
     row = pick(kelly_rows(path) if rows is None else rows, experiment, path)
     row, applied = with_overrides(row, KELLY_SCHEMA, overrides or {}, experiment)

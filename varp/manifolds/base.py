@@ -8,8 +8,19 @@
 
 plus `inner`, `norm` (the metric), `check_point`, `check_tangent` (input checks) and, on surfaces,
 `quarter_turn`. Points and vectors are arrays in the ambient space R^k; every verb broadcasts over
-leading axes, so `log(x, Q)` with Q of shape (N, k) gives the N logarithms at once. `varp.mvarp` is
-written against these verbs alone.
+leading axes (shapes `(..., k)`, as in geomstats), so `log(x, Q)` with Q of shape (N, k) gives the N
+logarithms at once. `varp.mvarp` is written against these verbs alone.
+
+Each of the four geodesic verbs has two doors:
+
+    exp, log, dist, transport          the public face: checks its input (points on the manifold,
+                                       vectors tangent, no antipodal pair), naming the bad one, then
+                                       calls the kernel
+    exp_kernel, log_kernel, ...        the kernel: the formula alone, unchecked, on whole batches
+
+A caller that has checked a batch once (or builds it from checked values by the kernels themselves)
+may call the kernels; everything else calls the faces. A manifold that has no separate kernel for a
+verb inherits one that is its face.
 """
 
 from __future__ import annotations
@@ -21,13 +32,25 @@ import numpy as np
 from ..checks import NonFiniteValue, finite_array, finite_vector
 
 
-def _dot(a, b):
-    """Inner products along the last axis, keeping it (shape (..., 1)) for broadcasting."""
+def ambient_dot(a, b):
+    """Inner products along the last axis, keeping it (shape (..., 1)) for broadcasting.
+
+    >>> ambient_dot(np.array([[1.0, 2.0], [3.0, 4.0]]), np.array([1.0, 1.0])).tolist()
+    [[3.0], [7.0]]
+    """
     return (a * b).sum(axis=-1, keepdims=True)
 
 
-def _finite_points(space, verb: str, name: str, a) -> np.ndarray:
-    """`a` as a float array of ambient vectors (last axis = ambient dimension), all finite."""
+def finite_points(space, verb: str, name: str, a) -> np.ndarray:
+    """`a` as a float array of ambient vectors (last axis = ambient dimension), all finite; else a
+    ValueError naming the manifold, the verb and the argument.
+
+    >>> from varp.manifolds import Euclidean
+    >>> finite_points(Euclidean(2), "exp", "v", [1.0, 2.0, 3.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: Euclidean(2).exp: v must have 2 coordinates on its last axis, got shape (3,)
+    """
     try:
         a = np.asarray(a, dtype=float)
     except (TypeError, ValueError):
@@ -41,7 +64,12 @@ def _finite_points(space, verb: str, name: str, a) -> np.ndarray:
     return a
 
 
-def _norm(a):
+def ambient_norm(a):
+    """Euclidean lengths along the last axis, keeping it (shape (..., 1)).
+
+    >>> ambient_norm(np.array([3.0, 4.0])).tolist()
+    [5.0]
+    """
     return np.sqrt((a * a).sum(axis=-1, keepdims=True))
 
 
@@ -78,6 +106,22 @@ class Manifold(ABC):
     @abstractmethod
     def check_point(self, name: str, x) -> np.ndarray:
         """`x` as a float array if it is a point of the manifold, else ValueError naming `name`."""
+
+    def exp_kernel(self, x, v):
+        """exp_x(v) unchecked, for batches: x (..., k) points, v (..., k) tangent at x, broadcast."""
+        return self.exp(x, v)
+
+    def log_kernel(self, x, y):
+        """log_x(y) unchecked, for batches: x, y (..., k) points with a unique geodesic between them."""
+        return self.log(x, y)
+
+    def dist_kernel(self, x, y):
+        """d(x, y) unchecked, for batches: x, y (..., k) points; the result has shape (...)."""
+        return self.dist(x, y)
+
+    def transport_kernel(self, x, y, v):
+        """P^{x->y}(v) unchecked, for batches: x, y (..., k) points, v (..., k) tangent at x."""
+        return self.transport(x, y, v)
 
     def inner(self, x, u, v):
         """<u, v>_x, the metric on T_xM (induced from R^k, so x does not enter)."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..checks import finite_vector
-from .base import Manifold, _finite_points, _norm
+from .base import Manifold, ambient_norm, finite_points
 
 
 class Euclidean(Manifold):
@@ -35,22 +35,39 @@ class Euclidean(Manifold):
         return finite_vector(name, x, dim=self.ambient_dim)
 
     def _ok(self, verb, **arrays):
-        return [_finite_points(self, verb, name, a) for name, a in arrays.items()]
+        return [finite_points(self, verb, name, a) for name, a in arrays.items()]
 
     def exp(self, x, v):
-        x, v = self._ok("exp", x=x, v=v)
-        return x + v
+        """x + v, checked finite."""
+        return self.exp_kernel(*self._ok("exp", x=x, v=v))
 
     def log(self, x, y):
-        x, y = self._ok("log", x=x, y=y)
-        return y - x
+        """y - x, checked finite."""
+        return self.log_kernel(*self._ok("log", x=x, y=y))
 
     def dist(self, x, y):
-        x, y = self._ok("dist", x=x, y=y)
-        return _norm(y - x)[..., 0]
+        """|y - x|, checked finite."""
+        return self.dist_kernel(*self._ok("dist", x=x, y=y))
 
     def transport(self, x, y, v):
-        x, y, v = np.broadcast_arrays(*self._ok("transport", x=x, y=y, v=v))
+        """v itself (the plane is flat), checked finite."""
+        return self.transport_kernel(*self._ok("transport", x=x, y=y, v=v))
+
+    def exp_kernel(self, x, v):
+        """exp_x(v) = x + v, unchecked: x, v (..., n) broadcast."""
+        return x + v
+
+    def log_kernel(self, x, y):
+        """log_x(y) = y - x, unchecked: x, y (..., n) broadcast."""
+        return y - x
+
+    def dist_kernel(self, x, y):
+        """d(x, y) = |y - x|, unchecked: x, y (..., n) broadcast; shape (...)."""
+        return ambient_norm(y - x)[..., 0]
+
+    def transport_kernel(self, x, y, v):
+        """P^{x->y}(v) = v, unchecked: a copy of v broadcast against x and y, shape (..., n)."""
+        x, y, v = np.broadcast_arrays(x, y, v)
         return v.copy()
 
     def project(self, x, w):

@@ -31,14 +31,22 @@ import math
 import numpy as np
 
 from ..checks import finite_array, positive
-from .base import Manifold, _finite_points
+from .base import Manifold, finite_points
 
 _I3 = np.eye(3)
 _EPS = float(np.finfo(float).eps)
 
 
 def hat(w) -> np.ndarray:
-    """The skew matrix w^ of w in R^3 (shape (..., 3) -> (..., 3, 3)), with w^ a = w x a."""
+    """The skew matrix w^ of w in R^3 (shape (..., 3) -> (..., 3, 3)), with w^ a = w x a.
+
+    >>> hat([1.0, 2.0, 3.0]).tolist()
+    [[0.0, -3.0, 2.0], [3.0, 0.0, -1.0], [-2.0, 1.0, 0.0]]
+    >>> (hat([1.0, 2.0, 3.0]) @ [0.0, 0.0, 1.0]).tolist()      # (1, 2, 3) x (0, 0, 1)
+    [2.0, -1.0, 0.0]
+    >>> hat(np.zeros((4, 3))).shape
+    (4, 3, 3)
+    """
     w = np.asarray(w, dtype=float)
     if w.size == 3 and w.shape[-1:] == (3,):   # one vector (the step loops): the same entries, without nine array writes
         w1, w2, w3 = w.ravel().tolist()
@@ -50,7 +58,13 @@ def hat(w) -> np.ndarray:
 
 
 def vee(A) -> np.ndarray:
-    """The vector w of the skew part (A - A^T)/2 of A (shape (..., 3, 3) -> (..., 3)); vee(hat(w)) = w."""
+    """The vector w of the skew part (A - A^T)/2 of A (shape (..., 3, 3) -> (..., 3)); vee(hat(w)) = w.
+
+    >>> vee(hat([1.0, 2.0, 3.0])).tolist()
+    [1.0, 2.0, 3.0]
+    >>> vee([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [7.0, 8.0, 9.0]]).tolist()    # of the skew part alone
+    [1.0, -2.0, 1.0]
+    """
     A = np.asarray(A, dtype=float)
     if A.size == 9 and A.shape[-2:] == (3, 3):   # one matrix: the same differences, in floats
         (a11, a12, a13), (a21, a22, a23), (a31, a32, a33) = A.reshape(3, 3).tolist()
@@ -75,7 +89,13 @@ def _T(M):
 
 
 def expm_so3(w) -> np.ndarray:
-    """Rodrigues' formula expm(w^) = I + sinc(t) w^ + (1/2) sinc^2(t/2) w^ w^, t = |w|, exact at t = 0."""
+    """Rodrigues' formula expm(w^) = I + sinc(t) w^ + (1/2) sinc^2(t/2) w^ w^, t = |w|, exact at t = 0.
+
+    >>> np.round(expm_so3([np.pi / 3, 0.0, 0.0]), 6).tolist()      # a sixth of a turn about x
+    [[1.0, 0.0, 0.0], [0.0, 0.5, -0.866025], [0.0, 0.866025, 0.5]]
+    >>> expm_so3(np.zeros((2, 3))).shape, expm_so3([0.0, 0.0, 0.0]).tolist() == np.eye(3).tolist()
+    ((2, 3, 3), True)
+    """
     w = np.asarray(w, dtype=float)
     if w.size == 3 and w.shape[-1:] == (3,):   # one vector: t and the two sincs as floats, the same operations
         w1, w2, w3 = w.ravel().tolist()
@@ -102,6 +122,10 @@ def angle_axis(M):
     sin t = |vee(M)|, cos t = (tr M - 1)/2. For cos t >= 0, w = (t / sin t) vee(M) (-> vee(M) as t -> 0);
     for cos t < 0 the axis u comes from the symmetric part, u u^T = (sym M - cos t I)/(1 - cos t), its
     sign from vee(M) = sin t u, so no division by the vanishing sin t near pi.
+
+    >>> t, w = angle_axis(np.stack([expm_so3([0.0, 3.0, 0.0]), expm_so3([0.1, 0.0, 0.0])]))
+    >>> np.round(t, 12).tolist(), np.round(w, 12).tolist()      # 3 rad: its axis from the symmetric part
+    ([3.0, 0.1], [[0.0, 3.0, 0.0], [0.1, 0.0, 0.0]])
     """
     shape = np.shape(M)
     if shape == (3, 3):     # one rotation (the step loops' case): in floats, the same operations
@@ -229,7 +253,15 @@ class SO3(Manifold):
                 f"to within {self.point_tol:g}" + (" (a reflection)" if det[i] < 0.0 else ""))
 
     def check_point(self, name: str, x) -> np.ndarray:
-        """`x` flattened to (..., 9) if it is a rotation (9-vectors or 3x3 matrices), else ValueError."""
+        """`x` flattened to (..., 9) if it is a rotation (9-vectors or 3x3 matrices), else ValueError.
+
+        >>> SO3().check_point("R", np.stack([np.eye(3), np.eye(3)])).shape
+        (2, 9)
+        >>> SO3().check_point("R", np.diag([1.0, 1.0, -1.0]))
+        Traceback (most recent call last):
+        ...
+        ValueError: R = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]] is not a rotation: its determinant is -1, not +1 to within 1e-09 (a reflection)
+        """
         x = finite_array(name, x)
         if x.ndim >= 2 and x.shape[-2:] == (3, 3):
             x = _flat(x)
@@ -242,7 +274,7 @@ class SO3(Manifold):
         return x
 
     def _on(self, verb: str, name: str, x) -> np.ndarray:
-        x = _finite_points(self, verb, name, x)
+        x = finite_points(self, verb, name, x)
         why = self._not_rotation(f"{self!r}.{verb}: {name}", x)
         if why:
             raise ValueError(why)
@@ -250,7 +282,7 @@ class SO3(Manifold):
 
     def _tangent_at(self, verb: str, name: str, x, v) -> np.ndarray:
         """`v` as floats, if R^T V is skew at every point (its symmetric part <= point_tol max(1, |V|))."""
-        v = _finite_points(self, verb, name, v)
+        v = finite_points(self, verb, name, v)
         if x.shape == v.shape == (9,) and _is_tangent(x.tolist(), v.tolist(), self.point_tol):
             return v        # one vector at one point, checked in floats
         W = _T(_mat(x)) @ _mat(v)
@@ -263,9 +295,9 @@ class SO3(Manifold):
                              f"symmetric part of {float(off[i]):.3g}, more than {self.point_tol:g}")
         return v
 
-    def _log_checked(self, verb: str, x, y):
-        """(t, w) of R^T Q, refusing the cut locus t > pi - cut_tol, naming the points."""
-        t, w = angle_axis(_T(_mat(x)) @ _mat(y))
+    def _refuse_cut_locus(self, verb: str, x, y):
+        """Refuse a pair at the cut locus, angle t of R^T Q > pi - cut_tol, naming the points."""
+        t = self.dist_kernel(x, y)
         near = np.pi - t
         if (near < self.cut_tol).any():
             i = np.unravel_index(int(np.argmin(near)), near.shape) if near.ndim else ()
@@ -274,54 +306,139 @@ class SO3(Manifold):
             raise ValueError(f"{self!r}.{verb} is undefined at the cut locus: x = {xi.tolist()!r} and "
                              f"y = {yi.tolist()!r} differ by a rotation of {float(t[i])!r} rad, within "
                              f"{self.cut_tol:g} of pi, so the geodesic joining them is not unique")
-        return t, w
 
     # ---- the metric ------------------------------------------------------------------------------
     def inner(self, x, u, v):
-        """<U, V>_R = 1/2 tr(U^T V), half the dot product of the flattened vectors (bi-invariant)."""
+        """<U, V>_R = 1/2 tr(U^T V), half the dot product of the flattened vectors (bi-invariant).
+
+        >>> I = np.eye(3).ravel()
+        >>> float(SO3().inner(I, hat([1.0, 0.0, 0.0]).ravel(), hat([1.0, 2.0, 2.0]).ravel()))    # = w_U . w_V
+        1.0
+        """
         return 0.5 * (np.asarray(u, dtype=float) * np.asarray(v, dtype=float)).sum(axis=-1)
 
     def norm(self, x, v):
-        """|V|_R = sqrt(1/2 tr(V^T V)) = |w| for V = R w^."""
+        """|V|_R = sqrt(1/2 tr(V^T V)) = |w| for V = R w^.
+
+        >>> float(SO3().norm(np.eye(3).ravel(), hat([1.0, 2.0, 2.0]).ravel()))
+        3.0
+        """
         return np.sqrt(self.inner(x, v, v))
 
     # ---- the verbs of section 4.1 ---------------------------------------------------------------
     def exp(self, x, v):
-        """exp_R(V) = R expm(R^T V), by Rodrigues' formula with sinc forms (exact at V = 0)."""
+        """exp_R(V) = R expm(R^T V), by Rodrigues' formula with sinc forms (exact at V = 0).
+
+        >>> G, I = SO3(), np.eye(3).ravel()
+        >>> X = G.exp(I, hat([0.3, 0.4, 0.0]).ravel())
+        >>> round(float(G.dist(I, X)), 12), G.exp(X, np.zeros(9)).tolist() == X.tolist()
+        (0.5, True)
+        >>> G.exp(I, I)
+        Traceback (most recent call last):
+        ...
+        ValueError: SO3().exp: v = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0] is not tangent at x: R^T V has a symmetric part of 1, more than 1e-09
+        """
         x = self._on("exp", "x", x)
-        v = self._tangent_at("exp", "v", x, v)
-        R = _mat(x)
-        return _flat(R @ expm_so3(vee(_T(R) @ _mat(v))))
+        return self.exp_kernel(x, self._tangent_at("exp", "v", x, v))
 
     def log(self, x, y):
-        """log_R(Q) = R log(R^T Q), |log_R(Q)|_R = d(R, Q) (eq 33); refused at the cut locus (angle pi)."""
+        """log_R(Q) = R log(R^T Q), |log_R(Q)|_R = d(R, Q) (eq 33); refused at the cut locus (angle pi).
+
+        >>> G, I = SO3(), np.eye(3).ravel()
+        >>> np.round(vee(G.log(I, G.exp(I, hat([0.3, 0.4, 0.0]).ravel())).reshape(3, 3)), 12).tolist()
+        [0.3, 0.4, 0.0]
+        >>> G.log(I, np.diag([1.0, -1.0, -1.0]).ravel())        # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: SO3().log is undefined at the cut locus: ... differ by a rotation of 3.141592653589793 rad, ...
+        """
         x = self._on("log", "x", x)
         y = self._on("log", "y", y)
-        _, w = self._log_checked("log", x, y)
-        return _flat(_mat(x) @ hat(w))
+        self._refuse_cut_locus("log", x, y)
+        return self.log_kernel(x, y)
 
     def dist(self, x, y):
-        """d(R, Q) = angle of R^T Q = atan2(|vee(R^T Q)|, (tr(R^T Q) - 1)/2) in [0, pi] (eq 33)."""
-        x = self._on("dist", "x", x)
-        y = self._on("dist", "y", y)
-        return angle_axis(_T(_mat(x)) @ _mat(y))[0]
+        """d(R, Q) = angle of R^T Q = atan2(|vee(R^T Q)|, (tr(R^T Q) - 1)/2) in [0, pi] (eq 33).
+
+        >>> G, I = SO3(), np.eye(3).ravel()
+        >>> Q = np.stack([I, np.diag([1.0, -1.0, -1.0]).ravel(), G.exp(I, hat([0.3, 0.4, 0.0]).ravel())])
+        >>> np.round(G.dist(I, Q), 12).tolist()                    # the half turn is at distance pi
+        [0.0, 3.14159265359, 0.5]
+        """
+        return self.dist_kernel(self._on("dist", "x", x), self._on("dist", "y", y))
 
     def transport(self, x, y, v):
         """P^{R->Q}(V) = R E (R^T V) E, E = expm(A/2), A = log(R^T Q): the Levi-Civita transport of the
-        bi-invariant metric along the geodesic R expm(s A), s in [0, 1]; refused at the cut locus."""
+        bi-invariant metric along the geodesic R expm(s A), s in [0, 1]; refused at the cut locus.
+
+        >>> G, I = SO3(), np.eye(3).ravel()
+        >>> A = hat([0.0, 0.0, np.pi / 2]).ravel()                 # the geodesic's velocity at I
+        >>> Q = G.exp(I, A)
+        >>> np.allclose(G.transport(I, Q, A), -G.log(Q, I))       # is still its velocity at Q
+        True
+        >>> P = G.transport(I, Q, hat([1.0, 0.0, 0.0]).ravel())
+        >>> np.round(P.reshape(3, 3), 6).tolist(), round(float(G.norm(Q, P)), 12)
+        ([[0.0, 0.0, 0.707107], [0.0, 0.0, -0.707107], [0.707107, 0.707107, 0.0]], 1.0)
+        """
         x = self._on("transport", "x", x)
         y = self._on("transport", "y", y)
         v = self._tangent_at("transport", "v", x, v)
-        _, w = self._log_checked("transport", x, y)
+        self._refuse_cut_locus("transport", x, y)
+        return self.transport_kernel(x, y, v)
+
+    # ---- the kernels: the same formulas unchecked, points and vectors (..., 9) broadcast -----------
+    def exp_kernel(self, x, v):
+        """exp_R(V) = R expm(R^T V) (Rodrigues), unchecked: x (..., 9) rotations, v (..., 9) tangent.
+
+        >>> np.round(SO3().exp_kernel(np.eye(3).ravel(), hat([0.0, 0.0, np.pi / 2]).ravel()), 12).reshape(3, 3)[0].tolist()
+        [0.0, -1.0, 0.0]
+        """
         R = _mat(x)
+        return _flat(R @ expm_so3(vee(_T(R) @ _mat(v))))
+
+    def log_kernel(self, x, y):
+        """log_R(Q) = R log(R^T Q), unchecked: x, y (..., 9) rotations off each other's cut locus.
+
+        >>> np.round(vee(SO3().log_kernel(np.eye(3).ravel(), np.diag([1.0, -1.0, -1.0]).ravel()).reshape(3, 3)), 6).tolist()
+        [3.141593, 0.0, 0.0]
+        """
+        _, w = angle_axis(_T(_mat(x)) @ _mat(y))
+        return _flat(_mat(x) @ hat(w))
+
+    def dist_kernel(self, x, y):
+        """d(R, Q) = the angle of R^T Q in [0, pi] (eq 33), unchecked: x, y (..., 9); shape (...).
+
+        >>> round(float(SO3().dist_kernel(np.eye(3).ravel(), np.diag([1.0, -1.0, -1.0]).ravel())), 12)
+        3.14159265359
+        """
+        return angle_axis(_T(_mat(x)) @ _mat(y))[0]
+
+    def transport_kernel(self, x, y, v):
+        """P^{R->Q}(V) = R E (R^T V) E, E = expm(log(R^T Q)/2), unchecked: x, y (..., 9) off each
+        other's cut locus, v (..., 9) tangent at x.
+
+        >>> I = np.eye(3).ravel()
+        >>> SO3().transport_kernel(I, I, hat([1.0, 0.0, 0.0]).ravel()).tolist() == hat([1.0, 0.0, 0.0]).ravel().tolist()
+        True
+        """
+        R = _mat(x)
+        _, w = angle_axis(_T(R) @ _mat(y))
         E = expm_so3(0.5 * w)
         W = hat(vee(_T(R) @ _mat(v)))       # R^T V, its rounding off the skew matrices dropped
         return _flat(R @ E @ W @ E)
 
     def project(self, x, w):
-        """R skew(R^T Z), skew(M) = (M - M^T)/2: the orthogonal projection of Z onto T_R SO(3)."""
+        """R skew(R^T Z), skew(M) = (M - M^T)/2: the orthogonal projection of Z onto T_R SO(3).
+
+        >>> G, I = SO3(), np.eye(3).ravel()
+        >>> vee(G.project(I, np.arange(9.0)).reshape(3, 3)).tolist()
+        [1.0, -2.0, 1.0]
+        >>> V = hat([0.1, 0.2, 0.3]).ravel()
+        >>> G.project(I, V).tolist() == V.tolist()                  # a tangent vector is kept
+        True
+        """
         x = self._on("project", "x", x)
-        w = _finite_points(self, "project", "w", w)
+        w = finite_points(self, "project", "w", w)
         R = _mat(x)
         W = _T(R) @ _mat(w)
         return _flat(R @ (0.5 * (W - _T(W))))

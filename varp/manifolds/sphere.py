@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from ..checks import finite_vector, positive
-from .base import Manifold, _dot, _finite_points, _norm
+from .base import Manifold, ambient_dot, ambient_norm, finite_points
 
 
 #: Up to this many coordinates (a point and a few sources), the point checks run in plain floats.
@@ -88,10 +88,10 @@ class Sphere(Manifold):
 
     def _on(self, verb: str, name: str, x) -> np.ndarray:
         """`x` (one point or an array of points) as floats, if every point is on the sphere."""
-        x = _finite_points(self, verb, name, x)
+        x = finite_points(self, verb, name, x)
         if x.size <= _FEW and _on_sphere(x.reshape(-1, x.shape[-1]).tolist(), self.point_tol):
             return x    # a few points (the step loops' case), checked in floats
-        r = _norm(x)
+        r = ambient_norm(x)
         off = np.abs(r - 1.0)
         if (off > self.point_tol).any():
             i = np.unravel_index(int(np.argmax(off)), off.shape)[:-1]
@@ -101,11 +101,11 @@ class Sphere(Manifold):
 
     def _tangent_at(self, verb: str, name: str, x, v) -> np.ndarray:
         """`v` as floats, if it is tangent at x (|x.v| within point_tol of 0, relative to |v| > 1)."""
-        v = _finite_points(self, verb, name, v)
+        v = finite_points(self, verb, name, v)
         if x.shape == v.shape == (self.ambient_dim,) and _is_tangent(x.tolist(), v.tolist(), self.point_tol):
             return v    # one vector at one point, checked in floats
-        normal = np.abs(_dot(x, v))
-        scale = np.maximum(1.0, _norm(v))
+        normal = np.abs(ambient_dot(x, v))
+        scale = np.maximum(1.0, ambient_norm(v))
         if (normal > self.point_tol * scale).any():
             ratio = normal / scale
             i = np.unravel_index(int(np.argmax(ratio)), ratio.shape)[:-1]
@@ -126,46 +126,84 @@ class Sphere(Manifold):
                              "so the geodesic joining them is not unique")
 
     def exp(self, x, v):
-        """exp_x(v) = x cos|v| + (v / |v|) sin|v|, and x for v = 0 (eq 53)."""
+        """exp_x(v) = x cos|v| + (v / |v|) sin|v|, and x for v = 0 (eq 53); x on the sphere, v tangent."""
         x = self._on("exp", "x", x)
-        v = self._tangent_at("exp", "v", x, v)
-        t = _norm(v)
-        safe = np.where(t > 0.0, t, 1.0)
-        sinc = np.where(t > 0.0, np.sin(safe) / safe, 1.0)
-        return x * np.cos(t) + v * sinc
+        return self.exp_kernel(x, self._tangent_at("exp", "v", x, v))
 
     def dist(self, x, y):
         """d(x, y) = 2 atan2(|x - y|, |x + y|): eq 53's arccos(x.y), accurate also near 0 and pi."""
-        x = self._on("dist", "x", x)
-        y = self._on("dist", "y", y)
-        return 2.0 * np.arctan2(_norm(y - x), _norm(y + x))[..., 0]
+        return self.dist_kernel(self._on("dist", "x", x), self._on("dist", "y", y))
 
     def log(self, x, y):
-        """log_x(y) = d(x, y) / sin d(x, y) (I - x x^T) y (eq 53), as d w/|w| with w = (I - x x^T)(y - x)."""
+        """log_x(y) = d(x, y) / sin d(x, y) (I - x x^T) y (eq 53); x, y on the sphere, not antipodal."""
         x = self._on("log", "x", x)
         y = self._on("log", "y", y)
-        diff = y - x
-        s = _norm(y + x)
-        self._refuse_antipodal("log", x, y, s)
-        w = diff - _dot(x, diff) * x   # (I - x x^T) y = (I - x x^T)(y - x) for |x| = 1, no cancellation
-        nw = _norm(w)
-        d = 2.0 * np.arctan2(_norm(diff), s)
-        return np.where(nw > 0.0, d / np.where(nw > 0.0, nw, 1.0), 0.0) * w
+        self._refuse_antipodal("log", x, y, ambient_norm(y + x))
+        return self.log_kernel(x, y)
 
     def transport(self, x, y, v):
         """P^{x->y}(v) = [I - (y + x) y^T / (1 + x^T y)] v (eq 53); x, y must not be antipodal."""
         x = self._on("transport", "x", x)
         y = self._on("transport", "y", y)
         v = self._tangent_at("transport", "v", x, v)
-        s = _norm(y + x)
-        self._refuse_antipodal("transport", x, y, s)
-        return v - (x + y) * (_dot(y, v) / (1.0 + _dot(x, y)))
+        self._refuse_antipodal("transport", x, y, ambient_norm(y + x))
+        return self.transport_kernel(x, y, v)
+
+    # The kernels: eq 53's formulas alone, unchecked, shapes (..., n + 1) broadcast.
+
+    def exp_kernel(self, x, v):
+        """exp_x(v) = x cos|v| + (v / |v|) sin|v| (eq 53), unchecked.
+
+        Parameters
+        ----------
+        x : array (..., n + 1)
+            Points of the sphere.
+        v : array (..., n + 1)
+            Tangent vectors at x.
+
+        >>> Sphere(2).exp_kernel(np.array([[1.0, 0.0, 0.0]] * 2), np.array([[0.0, 0.0, 0.0], [0.0, np.pi / 2, 0.0]])).round(12).tolist()
+        [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+        """
+        t = ambient_norm(v)
+        safe = np.where(t > 0.0, t, 1.0)
+        sinc = np.where(t > 0.0, np.sin(safe) / safe, 1.0)
+        return x * np.cos(t) + v * sinc
+
+    def dist_kernel(self, x, y):
+        """d(x, y) = 2 atan2(|x - y|, |x + y|) (eq 53), unchecked: x, y (..., n + 1); shape (...).
+
+        >>> round(float(Sphere(2).dist_kernel(np.array([1.0, 0.0, 0.0]), np.array([0.0, 0.0, 1.0]))), 12)
+        1.570796326795
+        """
+        return 2.0 * np.arctan2(ambient_norm(y - x), ambient_norm(y + x))[..., 0]
+
+    def log_kernel(self, x, y):
+        """log_x(y) = d w/|w| with w = (I - x x^T)(y - x) (eq 53 without cancellation), 0 where w = 0;
+        unchecked: x, y (..., n + 1), no pair antipodal.
+
+        >>> Sphere(2).log_kernel(np.array([1.0, 0.0, 0.0]), np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])).round(6).tolist()
+        [[0.0, 1.570796, 0.0], [0.0, 0.0, 0.0]]
+        """
+        diff = y - x
+        w = diff - ambient_dot(x, diff) * x   # (I - x x^T) y = (I - x x^T)(y - x) for |x| = 1, no cancellation
+        nw = ambient_norm(w)
+        d = 2.0 * np.arctan2(ambient_norm(diff), ambient_norm(y + x))
+        return np.where(nw > 0.0, d / np.where(nw > 0.0, nw, 1.0), 0.0) * w
+
+    def transport_kernel(self, x, y, v):
+        """P^{x->y}(v) = v - (x + y)(y.v)/(1 + x.y) (eq 53), unchecked: x, y (..., n + 1) not
+        antipodal, v (..., n + 1) tangent at x.
+
+        >>> Sphere(2).transport_kernel(np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]), np.array([0.0, 1.0, 0.0])).tolist()
+        [-1.0, 0.0, 0.0]
+        """
+        return v - (x + y) * (ambient_dot(y, v) / (1.0 + ambient_dot(x, y)))
 
     def project(self, x, w):
         """(I - x x^T) w, the tangent part of w at x."""
         x = self._on("project", "x", x)
-        w = _finite_points(self, "project", "w", w)
-        return w - _dot(x, w) * x
+        w = finite_points(self, "project", "w", w)
+        return w - ambient_dot(x, w) * x
 
     def quarter_turn(self, x, w):
         """On S^2: x cross w, w turned counter-clockwise (seen from outside) by 90 degrees."""

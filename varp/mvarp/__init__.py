@@ -4,7 +4,7 @@ notebook 04).
     model.py     the control field (eq 42), the potential on a manifold (eq 40), forward Euler on the
                  manifold (eq 52) and a geodesic Heun step, written against the manifold protocol
     compiled.py  the same scheme on S^2 in numba loops: batches of trajectories, long runs
-    setups.py    rows of data/sphere_experiments.csv -> `SphereSetup`, ready to run
+    setups.py    rows of data/sphere_experiments.csv -> `MvarpSetup`, ready to run
     metrics.py   trajectory measures on a manifold, and the numbers the claims of Figures 15-20 use
     figures.py   the figure of Figures 15-20: the sphere coloured by V, the path, the distances
     report.py    what notebook 04 calls: run, draw, judge
@@ -18,7 +18,7 @@ notebook 04).
 
 from ..potentials import Source
 from .model import METHODS, ControlField, columns, control_field, heun_step, potential, simulate
-from .setups import SphereSetup, figure_of, sphere_rows, sphere_setup
+from .setups import MvarpSetup, figure_of, sphere_rows, sphere_setup
 
 __all__ = ["Source", "ControlField", "control_field", "potential", "simulate", "heun_step", "columns",
-           "METHODS", "SphereSetup", "figure_of", "sphere_rows", "sphere_setup"]
+           "METHODS", "MvarpSetup", "figure_of", "sphere_rows", "sphere_setup"]

@@ -8,7 +8,8 @@ operators (`varp.manifolds.compiled`), next to what they mirror:
     _s2_step        eq 52, and the geodesic Heun step of `varp.mvarp.model.heun_step`
     _s2_cell        the equal-area cells of `varp.mvarp.metrics.coverage`
 
-The numbers agree with the model to rounding (the sum over sources runs in another order);
+The numbers agree with the model to rounding (the same operations in the same order, but numpy's and
+numba's elementary functions may round differently: about 1e-14 apart after 1,000 steps);
 `tests/test_compiled.py` pins `trajectory` to `varp.mvarp.model.simulate` on every row of
 `data/sphere_experiments.csv`, and `_s2_cell` to `coverage`.
 
@@ -31,9 +32,9 @@ from .. import batch as B
 from ..checks import check_stable_step, non_finite_state, nonnegative, positive, positive_int
 from ..manifolds import Sphere, aimed_velocity, latlon_to_point
 from ..manifolds.compiled import s2_dist, s2_exp, s2_log, s2_transport
-from ..potentials import exponential_only, slope_columns
+from ..potentials import exponential_only, slope, slope_columns
 from .model import METHODS, check_run, columns
-from .setups import SphereSetup
+from .setups import MvarpSetup
 
 #: The columns of data/sphere_experiments.csv that a batch can vary per trajectory.
 VARY = ("alpha", "x0_lat", "x0_lon", "speed0", "aim0", "target_lat", "target_lon",
@@ -44,8 +45,9 @@ _SUMMARY = ("arrival_step", "collision_step", "last_step", "capture_step",
             "median_distance_second_half", "coverage", "x1", "x2", "x3", "v1", "v2", "v3")
 _BANDS, _SECTORS = 18, 36   # the equal-area cells of varp.mvarp.metrics.coverage
 # Columns of a trajectory's source table; source 0 is the target. A term whose magnitude is 0 has
-# coefficient 0 and is skipped, so its length is never used.
-#   (q_1, q_2, q_3, C_a/l_a, 1/l_a, -C_r/l_r, 1/l_r)   as varp.mvarp.model.ControlField
+# coefficient 0 and length 1 (`potentials.slope_columns`), so it adds an exact 0.
+#   (q_1, q_2, q_3, C_a/l_a, l_a, -C_r/l_r, l_r)       as varp.mvarp.model.ControlField
+_slope = njit(cache=True, nogil=True)(slope)            # dV/dd, varp.potentials.slope
 
 
 @njit(cache=True, nogil=True)
@@ -59,12 +61,7 @@ def _s2_control(src, i, alpha, x0, x1, x2, v0, v1, v2):
         d = math.sqrt(l0 * l0 + l1 * l1 + l2 * l2)                           # d(x, q_j), eq 33
         if d == 0.0:
             continue
-        slope = 0.0
-        if src[i, j, 3] != 0.0:
-            slope += src[i, j, 3] * math.exp(-d * src[i, j, 4])
-        if src[i, j, 5] != 0.0:
-            slope += src[i, j, 5] * math.exp(-d * src[i, j, 6])
-        k = slope / d
+        k = _slope(d, src[i, j, 3], src[i, j, 4], src[i, j, 5], src[i, j, 6]) / d   # varp.potentials.slope
         f0 += k * l0
         f1 += k * l1
         f2 += k * l2
@@ -242,11 +239,21 @@ def _sphere_arrays(setup, vary: dict, n: int):
         v0 = np.broadcast_to(np.asarray(setup.v0), (n, 3))
     src = np.empty((n, len(setup.sources), 7))
     src[:, 0, :3] = q
-    src[:, 0, 3], src[:, 0, 4], src[:, 0, 5], src[:, 0, 6] = B.target_terms(vary, T, n, where, inverse=True)
+    src[:, 0, 3], src[:, 0, 4], src[:, 0, 5], src[:, 0, 6] = B.target_terms(vary, T, n, where)
     for j, o in enumerate(setup.obstacles, start=1):
-        src[:, j] = (*o.position, *slope_columns(o.Ca, o.la, o.Cr, o.lr, inverse=True))
+        src[:, j] = (*o.position, *slope_columns(o.Ca, o.la, o.Cr, o.lr))
     return np.ascontiguousarray(x0, dtype=float), np.ascontiguousarray(v0, dtype=float), \
         np.ascontiguousarray(alpha), src
+
+
+def _check_sphere_setup(setup) -> None:
+    """Refuse what the S^2 loops cannot run: not an `MvarpSetup`, another manifold, extra terms."""
+    if not isinstance(setup, MvarpSetup):
+        raise ValueError(f"setup must be a varp.mvarp.setups.MvarpSetup (sphere_setup('fig15a')), got {setup!r}")
+    if setup.manifold != Sphere(2) or setup.terms:
+        raise ValueError(f"the compiled loops run M-VARP on Sphere(2) with point sources only; {setup.name!r} is on "
+                         f"{setup.manifold!r}" + (f" with {len(setup.terms)} extra potential terms" if setup.terms else "")
+                         + ": use its simulate()")
 
 
 def batch(setup, vary: dict | None = None, *, arrival_radius: float, capture_radius: float,
@@ -257,7 +264,7 @@ def batch(setup, vary: dict | None = None, *, arrival_radius: float, capture_rad
 
     Parameters
     ----------
-    setup : varp.mvarp.setups.SphereSetup
+    setup : varp.mvarp.setups.MvarpSetup
         The panel every trajectory starts from (`sphere_setup("fig15a")`).
     vary : dict
         {column: values} of `data/sphere_experiments.csv`, one value per trajectory. Known: alpha,
@@ -286,8 +293,7 @@ def batch(setup, vary: dict | None = None, *, arrival_radius: float, capture_rad
         `varp.mvarp.metrics.coverage` visited), and the final state ``x1 x2 x3 v1 v2 v3``. These are the
         numbers `varp.mvarp.metrics.metrics` computes from a full run, computed on the fly.
     """
-    if not isinstance(setup, SphereSetup):
-        raise ValueError(f"setup must be a varp.mvarp.setups.SphereSetup (sphere_setup('fig15a')), got {setup!r}")
+    _check_sphere_setup(setup)
     if setup.method not in METHODS:
         raise ValueError(f"setup.method must be one of {METHODS}, got {setup.method!r}")
     stop_on, workers, chunk_size, arrival_radius, collision_radius = B.check_run_options(
@@ -322,11 +328,10 @@ def trajectory(setup):
     """One S^2 run of `setup` by the compiled loop of `batch`: the table of `varp.mvarp.simulate`.
 
     Same columns (step t x1 x2 x3 v1 v2 v3) and the same scheme (eq 52, or the geodesic Heun step
-    of `varp.mvarp.model.heun_step` for `setup.method == "heun"`); the numbers agree to rounding (the sum over
-    sources is done in another order), 50-200 times faster (tests/test_compiled.py).
+    of `varp.mvarp.model.heun_step` for `setup.method == "heun"`); the numbers agree to rounding (see the module's
+    docstring), 50-200 times faster (tests/test_compiled.py).
     """
-    if not isinstance(setup, SphereSetup):
-        raise ValueError(f"setup must be a varp.mvarp.setups.SphereSetup, got {setup!r}")
+    _check_sphere_setup(setup)
     if setup.method not in METHODS:
         raise ValueError(f"setup.method must be one of {METHODS}, got {setup.method!r}")
     steps, h, _ = check_run(setup.steps, setup.h, setup.mu, 3)

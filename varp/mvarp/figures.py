@@ -12,12 +12,15 @@ Each function takes simulation results and returns a matplotlib `Figure` (or dra
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from ..figures import OKABE_ITO, PAGE_HEIGHT, PAGE_WIDTH, header, potential_colorbar, potential_scale, styled
+from ..manifolds import latlon_to_point
 from . import metrics as SM
 from .model import potential
+from .setups import sphere_setup
 
 PIXELS = 361          # the sphere image's side: the potential at ~130,000 points of the visible half
 INSET = 0.45          # an orbit inset's side, as a share of its panel's
@@ -29,7 +32,12 @@ OBSTACLE_COLOUR = "#a63603"
 
 
 def view_direction(run, setup) -> np.ndarray:
-    """A unit vector to look from: the mean of the trajectory's points and the target."""
+    """A unit vector to look from: the mean of the trajectory's points and the target.
+
+    >>> setup, run = _toy_run()                   # fig15a's set-up, three points along the equator
+    >>> view_direction(run, setup).round(4).tolist()
+    [0.8645, 0.5027, 0.0]
+    """
     pts = SM.positions(run)
     w = pts.mean(axis=0) + np.asarray(setup.target.position)
     n = np.linalg.norm(w)
@@ -52,7 +60,12 @@ def view_frame(view) -> np.ndarray:
 
 
 def visible_half(frame, n: int = PIXELS):
-    """The points of S^2 behind each pixel of an n x n image of the visible half (NaN outside)."""
+    """The points of S^2 behind each pixel of an n x n image of the visible half (NaN outside).
+
+    >>> P, depth = visible_half(view_frame([0.0, 0.0, 1.0]), 3)      # seen from above the north pole
+    >>> P[1].round(6).tolist(), np.isnan(P[0, 0]).tolist(), depth.round(6).tolist()
+    ([[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]], [True, True, True], [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]])
+    """
     u = np.linspace(-1.0, 1.0, n)
     U, W = np.meshgrid(u, u[::-1])
     r2 = U ** 2 + W ** 2
@@ -64,13 +77,23 @@ def visible_half(frame, n: int = PIXELS):
 
 def project(points, frame):
     """Screen coordinates of points of S^2 (the frame of `view_frame`) and whether each faces the
-    viewer."""
+    viewer.
+
+    >>> x, y, front = project([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0]], view_frame([1.0, 0.0, 0.0]))
+    >>> x.tolist(), y.tolist(), front.tolist()
+    ([0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [True, True, False])
+    """
     p = np.asarray(points, dtype=float) @ frame.T
     return p[..., 0], p[..., 1], p[..., 2] >= 0.0
 
 
 def graticule_lines(step_deg: int = 30) -> list:
-    """Parallels and meridians every `step_deg` degrees, each an array of points of S^2 (1° apart)."""
+    """Parallels and meridians every `step_deg` degrees, each an array of points of S^2 (1° apart).
+
+    >>> lines = graticule_lines()                # 5 parallels and 12 meridians
+    >>> len(lines), lines[0].shape, lines[-1].shape, len(graticule_lines(45))
+    (17, (361, 3), (181, 3), 11)
+    """
     t = np.radians(np.linspace(-180, 180, 361))
     u = np.radians(np.linspace(-90, 90, 181))
     lines = [np.stack([np.cos(a) * np.cos(t), np.cos(a) * np.sin(t), np.full_like(t, np.sin(a))], -1)
@@ -93,7 +116,13 @@ def _marker(ax, point, frame, **style) -> None:
 
 def potential_image(run, setup):
     """The frame a panel is seen in and the potential on the visible half: (frame, V, depth), V NaN
-    off the sphere."""
+    off the sphere.
+
+    >>> setup, run = _toy_run()                   # fig15a's set-up, three points along the equator
+    >>> frame, V, depth = potential_image(run, setup)
+    >>> V.shape, int(np.isnan(V).sum()), round(float(np.nanmin(V)), 4)
+    ((361, 361), 28560, -2.4963)
+    """
     frame = view_frame(view_direction(run, setup))
     P, depth = visible_half(frame)
     inside = ~np.isnan(P[..., 0])
@@ -127,7 +156,14 @@ def sphere_panel(ax, run, setup, title: str = "", image=None, norm=None, cmap=No
     """Draw one panel: the potential as colour on the visible half of S^2 (in the figure's one colour
     scale, `norm` and `cmap`), the path (its far half faint), the start, the target and the
     obstacles; `zoom` the half-width of the orbit inset (shared by every panel of a figure), None for
-    no inset."""
+    no inset.
+
+    >>> setup, run = _toy_run()                   # fig15a's set-up, three points along the equator
+    >>> ax = Figure().subplots()
+    >>> sphere_panel(ax, run, setup, "(a)")
+    >>> ax.get_title(loc="left"), len(ax.images), len(ax.lines), [float(v) for v in ax.get_xlim()]
+    ('(a)', 1, 21, [-1.03, 1.03])
+    """
     frame, V, depth = image if image is not None else potential_image(run, setup)
     inside = ~np.isnan(V)
     if norm is None:
@@ -182,7 +218,15 @@ def magnification(zoom: float) -> float:
 def orbit_inset(ax, x, y, setup, frame, half: float, arrival_radius=None, capture_radius=None) -> None:
     """The orbit round the target magnified in the panel's bottom right corner, at the figure's one
     zoom (a square of half-width `half` in the image), with the arrival circle (`arrival_radius` rad
-    round the target) for scale: the target's marker hides the orbit at the sphere's scale."""
+    round the target) for scale: the target's marker hides the orbit at the sphere's scale.
+
+    >>> from varp.mvarp.setups import sphere_setup
+    >>> setup, ax = sphere_setup("fig15a"), Figure().subplots()
+    >>> orbit_inset(ax, np.array([0.0, 0.1]), np.array([0.0, 0.1]), setup, view_frame(setup.target.position), 0.05, 0.1)
+    >>> inset = ax.child_axes[0]       # the path, its last third, the target and the 0.1 rad circle
+    >>> np.round(inset.get_xlim(), 6).tolist(), len(inset.lines)
+    ([-0.05, 0.05], 4)
+    """
     tail = slice(2 * len(x) // 3, None)
     qx, qy, _ = project(setup.target.position, frame)
     inset = ax.inset_axes([1.02 - INSET, -0.02, INSET, INSET])
@@ -227,7 +271,14 @@ def geodesic_circle(centre, radius: float, n: int = 181) -> np.ndarray:
 def distance_panel(ax, run, setup, arrival_radius=None, colour=None, capture_radius=None) -> None:
     """Geodesic distance to the target (and to the nearest obstacle) against the step, on a log
     scale: the approach and the orbit round the target show at once, and so does the gap between
-    the target and an obstacle next to it (Fig 20's barrier), which a linear scale hides."""
+    the target and an obstacle next to it (Fig 20's barrier), which a linear scale hides.
+
+    >>> setup, run = _toy_run()                   # fig15a's set-up, three points along the equator
+    >>> ax = Figure().subplots()
+    >>> distance_panel(ax, run, setup, arrival_radius=0.1)
+    >>> ax.get_yscale(), ax.get_legend_handles_labels()[1], ax.lines[0].get_ydata().round(4).tolist()
+    ('log', ['to the target', 'arrival radius, 0.1 rad'], [0.7854, 0.5236, 0.2618])
+    """
     step = run["step"].to_numpy()
     floor = 1e-3
     ax.plot(step, np.maximum(SM.distance_to(run, setup.target.position), floor), color=colour or TARGET_COLOUR,
@@ -255,7 +306,13 @@ def sphere_figure(panels, title: str, arrival_radius=None, claims=None, caption:
     one cell per panel [(run, setup, panel title), ...], two cells a row: the sphere above, the
     distances below. One colour scale for every panel (and `extremes`, a (low, high) the scale must
     hold: Figs 17-19 share theirs), one zoom for every orbit inset. `compared` panels (same form) are
-    another figure's, drawn after the figure's own for comparison, their titles saying so."""
+    another figure's, drawn after the figure's own for comparison, their titles saying so.
+
+    >>> setup, run = _toy_run()                   # fig15a's set-up, three points along the equator
+    >>> fig = sphere_figure([(run, setup, "(a)")], "Figure 15")     # the sphere, the distances, the colour bar
+    >>> [ax.get_xlabel() for ax in fig.axes]
+    ['', 'step', 'potential V (eq 40), on the visible halves']
+    """
     everything = list(panels) + list(compared)
     n = len(everything)
     cols = 1 if n == 1 else 2
@@ -295,3 +352,11 @@ def sphere_figure(panels, title: str, arrival_radius=None, claims=None, caption:
     entries = max((a.get_legend_handles_labels() for a in lower), key=lambda e: len(e[1]))
     body.legend(*entries, loc="outside lower center", ncols=2, fontsize=7, frameon=False)
     return fig
+
+
+def _toy_run():
+    """The examples' set-up and run: fig15a's set-up (target at 45 E), and a run of three points at
+    0, 15 and 30 E on the equator, at rest."""
+    X = latlon_to_point([0.0, 0.0, 0.0], [0.0, 15.0, 30.0])
+    run = pd.DataFrame(np.hstack([X, 0 * X]), columns=["x1", "x2", "x3", "v1", "v2", "v3"]).assign(step=[0, 1, 2])
+    return sphere_setup("fig15a"), run

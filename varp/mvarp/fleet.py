@@ -14,15 +14,16 @@ and every agent advances by eq 52 from the states of step k, all together:
     x_i^{k+1} = exp_{x_i^k}(h v_i^k),   v_i^{k+1} = P^{x_i^k -> x_i^{k+1}}((1 - h mu) v_i^k + h u_i^k).
 
     simulate(manifold, sources, x0, v0, alpha, mu, steps, h, *, Cr_pair, lr_pair, ...)
-                              the fleet's run, agent by agent with the model's own `ControlField`
-                              and the same eq 52 arithmetic as `varp.mvarp.model.simulate`
+                              the fleet's run: every agent per step at once, through the model's own
+                              `ControlField` (which takes (N, k) states) and `euler_step` (eq 52)
     check_fleet(...)          every input checked (and named) before any step
     pair_force(...)           the pair sum of eq 42 for every agent at once
     pair_distance(M, run)     the smallest distance d(x_i, x_j) between two agents at each step
     agent(run, i)             one agent's rows as a `varp.mvarp.model.simulate` table
 
 One agent is exactly `varp.mvarp.model.simulate`; with Ca_pair = Cr_pair = 0 the agents are
-independent runs of it, bit for bit (tests/test_fleet_sphere.py).
+independent runs of it, bit for bit (tests/test_fleet_sphere.py): the batch runs the same arithmetic,
+element by element, as one state.
 
 >>> from varp.manifolds import Sphere, latlon_to_point
 >>> S2, q = Sphere(2), latlon_to_point(0, 45)
@@ -42,7 +43,7 @@ import pandas as pd
 from ..checks import NonFiniteValue, check_memory, finite_array, non_finite_state
 from ..manifolds import Manifold
 from ..potentials import Source, check_magnitudes, profile_slope
-from .model import ControlField, _check_manifold, _check_start, check_resolution, check_run, columns
+from .model import ControlField, check_manifold, check_resolution, check_run, check_start, columns, euler_step
 
 __all__ = ["simulate", "check_fleet", "pair_force", "pair_distance", "agent", "fleet_columns", "METHODS"]
 
@@ -72,13 +73,13 @@ def check_fleet(manifold, sources, x0, v0, alpha, mu, steps, h, Ca_pair, la_pair
                 method="euler") -> dict:
     """Every input of a fleet run, checked before any step: a ValueError names the bad one.
 
-    The checks are the model's (`ControlField`, `check_run`, `check_resolution`, `_check_start`, the
+    The checks are the model's (`ControlField`, `check_run`, `check_resolution`, `check_start`, the
     manifold's `check_point`/`check_tangent`) agent by agent, plus the pair's: magnitudes as
     `check_magnitudes`, and, where the pair potential is on, no two agents at distance 0 (no direction
     for their repulsion) or where log is undefined (antipodal on a sphere). The sphere's step bound
     counts every other agent as one more source, and the memory check the whole fleet's table.
     """
-    manifold = _check_manifold(manifold)
+    manifold = check_manifold(manifold)
     field = ControlField(manifold, sources, alpha)
     k = manifold.ambient_dim
     X = _states("x0", x0, k)
@@ -95,7 +96,7 @@ def check_fleet(manifold, sources, x0, v0, alpha, mu, steps, h, Ca_pair, la_pair
     vs = [manifold.check_tangent(f"v0[{i}]", xs[i], V[i]) for i in range(n)]
     for i in range(n):
         try:
-            _check_start(manifold, field.sources, xs[i])
+            check_start(manifold, field.sources, xs[i])
         except ValueError as err:
             raise ValueError(f"x0[{i}]: {err}") from None
     if active:
@@ -174,42 +175,33 @@ def simulate(manifold: Manifold, sources, x0, v0, alpha: float, mu: float, steps
     """
     c = check_fleet(manifold, sources, x0, v0, alpha, mu, steps, h, Ca_pair, la_pair, Cr_pair, lr_pair,
                     method)
-    M, field, steps, h, mu = c["manifold"], c["field"], c["steps"], c["h"], c["mu"]
-    xs, vs, pair = list(c["x"]), list(c["v"]), c["pair"]
-    n, k = len(xs), M.ambient_dim
+    M, field, steps, h, mu, pair = c["manifold"], c["field"], c["steps"], c["h"], c["mu"], c["pair"]
+    X, V = np.array(c["x"]), np.array(c["v"])
+    n, k = X.shape
     coupled = c["active"] and n > 1
     out = np.empty((steps + 1, n, 3 + 2 * k))
-    for i in range(n):
-        out[0, i, 3:3 + k] = xs[i]
-        out[0, i, 3 + k:] = vs[i]
+    out[0, :, 3:3 + k] = X
+    out[0, :, 3 + k:] = V
     damp = 1.0 - h * mu
     with np.errstate(over="ignore", invalid="ignore"):
         for step in range(steps):
-            i = -1
             try:
-                P = pair_force(M, np.array(xs), *pair) if coupled else None
-                new = []
-                for i in range(n):                        # eq 52, as varp.mvarp.model.simulate
-                    x, v = xs[i], vs[i]
-                    u = field(x, v)
-                    if coupled:
-                        u = u + P[i]
-                    x_next = M.exp(x, h * v)
-                    new.append((x_next, M.transport(x, x_next, damp * v + h * u)))
+                U = field(X, V)                                  # eq 42 for every agent
+                if coupled:
+                    U = U + pair_force(M, X, *pair)
+                X_next, V_next = euler_step(M, X, V, U, h, damp)   # eq 52 for every agent
             except NonFiniteValue:
-                raise non_finite_state("mvarp.fleet.simulate", step + 1,
-                                       {"x": np.array(xs).tolist(), "v": np.array(vs).tolist()}) from None
+                raise non_finite_state("mvarp.fleet.simulate", step + 1, {"x": X.tolist(), "v": V.tolist()}) from None
             except ValueError as err:
-                who = f"agent {i}: " if i >= 0 else ""
-                raise ValueError(f"mvarp.fleet.simulate: step {step + 1}: {who}{err}") from None
-            xs = [xv[0] for xv in new]
-            vs = [xv[1] for xv in new]
-            for i in range(n):
-                if not (np.isfinite(xs[i]).all() and np.isfinite(vs[i]).all()):
-                    raise non_finite_state("mvarp.fleet.simulate", step + 1,
-                                           {"agent": i, "x": xs[i].tolist(), "v": vs[i].tolist()})
-                out[step + 1, i, 3:3 + k] = xs[i]
-                out[step + 1, i, 3 + k:] = vs[i]
+                raise ValueError(f"mvarp.fleet.simulate: step {step + 1}: {err}") from None
+            finite = np.isfinite(X_next).all(axis=1) & np.isfinite(V_next).all(axis=1)
+            if not finite.all():
+                i = int(np.flatnonzero(~finite)[0])
+                raise non_finite_state("mvarp.fleet.simulate", step + 1,
+                                       {"agent": i, "x": X_next[i].tolist(), "v": V_next[i].tolist()})
+            X, V = X_next, V_next
+            out[step + 1, :, 3:3 + k] = X
+            out[step + 1, :, 3 + k:] = V
     out[:, :, 0] = np.arange(steps + 1)[:, None]
     out[:, :, 1] = out[:, :, 0] * h
     out[:, :, 2] = np.arange(n)[None, :]
@@ -229,7 +221,7 @@ def agent(run: pd.DataFrame, i: int) -> pd.DataFrame:
 
 def pair_distance(manifold: Manifold, run: pd.DataFrame) -> np.ndarray:
     """The smallest distance d(x_i, x_j), i != j, at each step of a fleet run (inf for a lone agent)."""
-    manifold = _check_manifold(manifold)
+    manifold = check_manifold(manifold)
     k = manifold.ambient_dim
     n = int(run["agent"].max()) + 1
     X = run[[f"x{c}" for c in range(1, k + 1)]].to_numpy().reshape(-1, n, k)

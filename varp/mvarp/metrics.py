@@ -38,7 +38,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from ..kelly.metrics import crossing_points, wanted
+from ..trajectory import crossing_points, wanted
 from ..manifolds import Manifold, Sphere, latlon_to_point, quarter_turn
 
 
@@ -75,7 +75,11 @@ def _k(run: pd.DataFrame) -> int:
 
 
 def positions(run: pd.DataFrame) -> np.ndarray:
-    """The states x^k as an array of shape (rows, k)."""
+    """The states x^k as an array of shape (rows, k).
+
+    >>> positions(pd.DataFrame({"x1": [0.6, 0.8], "x2": [0.8, 0.6], "v1": 0.0, "v2": 0.0})).tolist()
+    [[0.6, 0.8], [0.8, 0.6]]
+    """
     if isinstance(run, _Arrays):
         return run.X
     k = _k(run)
@@ -83,7 +87,11 @@ def positions(run: pd.DataFrame) -> np.ndarray:
 
 
 def velocities(run: pd.DataFrame) -> np.ndarray:
-    """The velocities v^k as an array of shape (rows, k)."""
+    """The velocities v^k as an array of shape (rows, k).
+
+    >>> velocities(pd.DataFrame({"x1": [0.6, 0.8], "x2": [0.8, 0.6], "v1": [0.8, 0.6], "v2": [-0.6, -0.8]})).tolist()
+    [[0.8, -0.6], [0.6, -0.8]]
+    """
     if isinstance(run, _Arrays):
         return run.V
     k = _k(run)
@@ -114,13 +122,23 @@ def _rows_from(run: pd.DataFrame, start) -> np.ndarray:
 
 
 def distance_to(run: pd.DataFrame, point, manifold: Manifold | None = None) -> np.ndarray:
-    """Geodesic distance d(x^k, point) for every row of the run."""
+    """Geodesic distance d(x^k, point) for every row of the run.
+
+    >>> distance_to(pd.DataFrame({"x1": [0.0, 1.0], "x2": [1.0, 0.0], "v1": 0.0, "v2": 0.0}), [1.0, 0.0]).round(4).tolist()
+    [1.5708, 0.0]
+    """
     M = _manifold(run, manifold)
     return M.dist(positions(run), _point(M, point))
 
 
 def first_arrival(run: pd.DataFrame, point, radius: float, manifold: Manifold | None = None) -> int | None:
-    """The first step at which d(x^k, point) <= radius, or None if it never comes that close."""
+    """The first step at which d(x^k, point) <= radius, or None if it never comes that close.
+
+    >>> run = pd.DataFrame({"step": range(5), "x1": [0.0, 0.6, 0.8, 1.0, 0.8], "x2": [1.0, 0.8, 0.6, 0.0, -0.6],
+    ...                     "v1": 0.0, "v2": 0.0})     # on the unit circle S^1, the default for two columns
+    >>> first_arrival(run, [1.0, 0.0], 0.7), first_arrival(run, [-1.0, 0.0], 0.1)
+    (2, None)
+    """
     d = distance_to(run, point, manifold)
     hit = np.flatnonzero(d <= radius)
     return int(_steps(run)[hit[0]]) if hit.size else None
@@ -130,6 +148,10 @@ def capture_step(run: pd.DataFrame, point, radius: float, manifold: Manifold | N
     """The first step from which the path stays within `radius` of `point` to the end, or None.
 
     None when the last row is farther than `radius`: the run ends unbound to the point.
+
+    >>> run = pd.DataFrame({"step": range(5), "x1": [0, 0.6, 0.8, 1, 0.8], "x2": [1, 0.8, 0.6, 0, -0.6], "v1": 0, "v2": 0})
+    >>> capture_step(run, [1.0, 0.0], 0.7), capture_step(run, [1.0, 0.0], 0.1)
+    (2, None)
     """
     d = distance_to(run, point, manifold)
     outside = np.flatnonzero(d > radius)
@@ -142,7 +164,12 @@ def capture_step(run: pd.DataFrame, point, radius: float, manifold: Manifold | N
 
 def closest_approach(run: pd.DataFrame, point, manifold: Manifold | None = None,
                      start: int | None = None) -> tuple[float, int]:
-    """(min d(x^k, point), the step where it occurs), over the rows with step >= start."""
+    """(min d(x^k, point), the step where it occurs), over the rows with step >= start.
+
+    >>> run = pd.DataFrame({"step": range(5), "x1": [0, 0.6, 0.8, 1, 0.8], "x2": [1, 0.8, 0.6, 0, -0.6], "v1": 0, "v2": 0})
+    >>> closest_approach(run, [1.0, 0.0]), round(closest_approach(run, [1.0, 0.0], start=4)[0], 4)
+    ((0.0, 3), 0.6435)
+    """
     d = distance_to(run, point, manifold)
     mask = _rows_from(run, start)
     if not mask.any():
@@ -153,7 +180,12 @@ def closest_approach(run: pd.DataFrame, point, manifold: Manifold | None = None,
 
 def fraction_near(run: pd.DataFrame, point, radius: float, manifold: Manifold | None = None,
                   start: int | None = None) -> float:
-    """The share of rows (with step >= start) for which d(x^k, point) <= radius."""
+    """The share of rows (with step >= start) for which d(x^k, point) <= radius.
+
+    >>> run = pd.DataFrame({"step": range(5), "x1": [0, 0.6, 0.8, 1, 0.8], "x2": [1, 0.8, 0.6, 0, -0.6], "v1": 0, "v2": 0})
+    >>> fraction_near(run, [1.0, 0.0], 0.7), fraction_near(run, [1.0, 0.0], 0.7, start=3)
+    (0.6, 1.0)
+    """
     d = distance_to(run, point, manifold)
     mask = _rows_from(run, start)
     return float(np.mean(d[mask] <= radius)) if mask.any() else float("nan")
@@ -161,7 +193,12 @@ def fraction_near(run: pd.DataFrame, point, radius: float, manifold: Manifold | 
 
 def orbit_radius(run: pd.DataFrame, point, start: int | None = None,
                  manifold: Manifold | None = None) -> float:
-    """Median distance to `point` over the rows with step >= start: the size of the loops round it."""
+    """Median distance to `point` over the rows with step >= start: the size of the loops round it.
+
+    >>> run = pd.DataFrame({"step": range(5), "x1": [0, 0.6, 0.8, 1, 0.8], "x2": [1, 0.8, 0.6, 0, -0.6], "v1": 0, "v2": 0})
+    >>> round(orbit_radius(run, [1.0, 0.0], start=2), 4)     # of the distances 0.6435, 0, 0.6435
+    0.6435
+    """
     d = distance_to(run, point, manifold)
     mask = _rows_from(run, start)
     return float(np.median(d[mask])) if mask.any() else float("nan")
@@ -205,7 +242,12 @@ def winding(run: pd.DataFrame, point, start: int | None = None, manifold: Manifo
 
 
 def path_length(run: pd.DataFrame, manifold: Manifold | None = None) -> float:
-    """Length of the polygonal path: sum of d(x^k, x^{k+1})."""
+    """Length of the polygonal path: sum of d(x^k, x^{k+1}).
+
+    >>> run = pd.DataFrame({"step": range(5), "x1": [0, 0.6, 0.8, 1, 0.8], "x2": [1, 0.8, 0.6, 0, -0.6], "v1": 0, "v2": 0})
+    >>> round(path_length(run), 4)      # pi/2 to (1, 0), then 0.6435 back
+    2.2143
+    """
     M = _manifold(run, manifold)
     X = positions(run)
     return float(np.sum(M.dist(X[:-1], X[1:]))) if len(X) > 1 else 0.0
@@ -216,6 +258,11 @@ def total_turning(run: pd.DataFrame, manifold: Manifold | None = None, start: in
 
     The discrete integral of |geodesic curvature| ds: 0 for a geodesic, large for an agent that keeps
     changing direction (the "rapid oscillation" of Fig 20c). Steps with a zero velocity are skipped.
+
+    >>> from varp.manifolds import Euclidean
+    >>> run = pd.DataFrame({"step": range(4), "x1": [0, 1, 2, 3], "x2": 0, "v1": 1, "v2": [0, 1, 0, 0]})
+    >>> round(total_turning(run, Euclidean(2)), 6), round(math.pi / 2, 6)      # 45 degrees twice
+    (1.570796, 1.570796)
     """
     M = _manifold(run, manifold)
     mask = _rows_from(run, start)
@@ -237,6 +284,11 @@ def signed_turning(run: pd.DataFrame, manifold: Manifold | None = None) -> np.nd
     For 2-dimensional manifolds (left is the quarter turn of `varp.manifolds.quarter_turn`).
     Its absolute values sum to `total_turning`; `np.abs(np.diff(...)).sum()` measures how
     irregularly the path bends (0 for a geodesic or a circle, large for a zig-zag).
+
+    >>> from varp.manifolds import Euclidean
+    >>> run = pd.DataFrame({"x1": [0, 1, 2, 3], "x2": 0, "v1": 1, "v2": [0, 1, 0, 0]})
+    >>> np.degrees(signed_turning(run, Euclidean(2))).round(6).tolist()
+    [45.0, -45.0, 0.0]
     """
     M = _manifold(run, manifold)
     if M.dim != 2:
@@ -252,7 +304,12 @@ def signed_turning(run: pd.DataFrame, manifold: Manifold | None = None) -> np.nd
 
 
 def visits(run: pd.DataFrame, point, radius: float, manifold: Manifold | None = None) -> int:
-    """How many separate times the path enters the ball of `radius` round `point` (a start inside counts)."""
+    """How many separate times the path enters the ball of `radius` round `point` (a start inside counts).
+
+    >>> run = pd.DataFrame({"step": range(5), "x1": [0, 0.6, 0.8, 1, 0.8], "x2": [1, 0.8, 0.6, 0, -0.6], "v1": 0, "v2": 0})
+    >>> visits(run, [1.0, 0.0], 0.7), visits(run, [0.0, 1.0], 0.7), visits(run, [-1.0, 0.0], 0.1)
+    (1, 1, 0)
+    """
     inside = distance_to(run, point, manifold) <= radius
     if inside.size == 0:
         return 0
@@ -290,6 +347,11 @@ def barrier_crossings(run: pd.DataFrame, a, b) -> int:
 
     A step crosses when it changes side of the great circle through a, b at a point lying between a
     and b on the arc. A path that goes round a barrier of obstacles strung from a to b gives 0.
+
+    >>> X = latlon_to_point([-10.0, 10.0, 10.0], [20.0, 20.0, 60.0])    # north across the equator at 20 E
+    >>> run = pd.DataFrame(np.hstack([X, 0 * X]), columns=["x1", "x2", "x3", "v1", "v2", "v3"])
+    >>> [barrier_crossings(run, latlon_to_point(0, lon), latlon_to_point(0, lon + 45)) for lon in (0, 30)]
+    [1, 0]
     """
     X = _s2(run, "barrier_crossings")
     S2 = Sphere(2)
@@ -312,6 +374,11 @@ def coverage(run: pd.DataFrame, n_bands: int = 18, n_sectors: int = 36) -> float
 
     Cells are bands of equal height in x3 (hence equal area, by Archimedes) cut into equal sectors
     of longitude; the defaults give 648 cells of about 7 x 7 degrees at the equator.
+
+    >>> X = latlon_to_point([-10.0, 10.0, 10.0], [20.0, 20.0, 60.0])
+    >>> run = pd.DataFrame(np.hstack([X, 0 * X]), columns=["x1", "x2", "x3", "v1", "v2", "v3"])
+    >>> round(coverage(run) * 648, 6), coverage(run, n_bands=2, n_sectors=2)
+    (3.0, 0.5)
     """
     X = _s2(run, "coverage")
     X = X / np.linalg.norm(X, axis=1, keepdims=True)

@@ -48,9 +48,10 @@ from ..checks import (
     positive_int,
 )
 from ..manifolds import Manifold, Sphere
-from ..potentials import Source, check_sources, profile, shape_slope
+from ..potentials import Source, check_sources, profile, shape_slope, slope_columns, slopes
 
-__all__ = ["Source", "ControlField", "control_field", "potential", "simulate", "heun_step", "columns", "METHODS"]
+__all__ = ["Source", "ControlField", "control_field", "potential", "simulate", "euler_step", "heun_step", "columns",
+           "check_manifold", "check_start", "METHODS"]
 
 
 def columns(k: int) -> list[str]:
@@ -58,7 +59,14 @@ def columns(k: int) -> list[str]:
     return ["step", "t"] + [f"x{i}" for i in range(1, k + 1)] + [f"v{i}" for i in range(1, k + 1)]
 
 
-def _check_manifold(manifold) -> Manifold:
+def check_manifold(manifold) -> Manifold:
+    """`manifold` itself if it is a `varp.manifolds.Manifold`, else a ValueError.
+
+    >>> check_manifold("S2")
+    Traceback (most recent call last):
+    ...
+    ValueError: manifold must be a varp.manifolds.Manifold (e.g. Sphere(2)), got 'S2'
+    """
     if not isinstance(manifold, Manifold):
         raise ValueError(f"manifold must be a varp.manifolds.Manifold (e.g. Sphere(2)), got {manifold!r}")
     return manifold
@@ -72,61 +80,69 @@ def _check_source_points(manifold: Manifold, sources) -> tuple:
 
 
 class ControlField:
-    """u(x, v) of eq 42 for fixed sources on a manifold, precomputed for the step loop.
+    """u(x, v) of eq 42 for fixed sources on a manifold, precomputed for the step loop; x and v one
+    state (k,) or a batch (N, k) (a fleet's agents), evaluated at once.
 
-    The slope dV_j/dd of each source is built from `Source.terms()` (the non-zero exponentials of
-    `varp.potentials.profile_slope`), flattened over all sources so one call evaluates every term.
+    The slope dV_j/dd of each source is `varp.potentials.slopes` with the source's coefficients
+    (`slope_columns`: k_a = C_a/l_a, l_a, k_r = -C_r/l_r, l_r), one array each over the sources.
+
+    >>> from varp.manifolds import Euclidean
+    >>> field = ControlField(Euclidean(2), [Source((1.0, 0.0), Ca=1.0, la=1.0)], alpha=1.0)
+    >>> field(np.array([[0.0, 0.0], [0.0, 1.0]]), np.array([[0.0, 0.0], [2.0, 0.0]])).round(4).tolist()
+    [[0.3679, 0.0], [1.1719, -0.1719]]
     """
 
     def __init__(self, manifold: Manifold, sources, alpha: float, terms=()):
-        self.manifold = _check_manifold(manifold)
+        self.manifold = check_manifold(manifold)
         self.sources = _check_source_points(manifold, sources)
         self.alpha = positive("alpha", alpha)
         self.terms = _check_terms(manifold, terms)
         k = manifold.ambient_dim
         self.Q = np.array([s.position for s in self.sources], dtype=float).reshape(-1, k)
-        owner, coef, length, power = [], [], [], []
-        for j, s in enumerate(self.sources):
-            for c_over_l, ell in s.terms():
-                owner.append(j)
-                coef.append(c_over_l)
-                length.append(ell)
-                power.append(s.p)
-        self._owner = np.array(owner, dtype=int)
-        self._coef = np.array(coef, dtype=float)
-        self._inv_length = 1.0 / np.array(length, dtype=float) if length else np.zeros(0)
-        self._p = np.array(power, dtype=float)
-        self._exponential = bool(np.all(self._p == 1.0))   # the paper's profile: eq 42 as written
-        self._n = len(self.sources)
+        columns = np.array([slope_columns(s.Ca, s.la, s.Cr, s.lr) for s in self.sources], dtype=float).reshape(-1, 4)
+        self.k_a, self.l_a, self.k_r, self.l_r = columns.T
+        self.p = np.array([s.p for s in self.sources], dtype=float)
+        self.exponential = bool(np.all(self.p == 1.0))   # the paper's profile: eq 42 as written
 
     def slopes(self, d) -> np.ndarray:
-        """dV_j/dd at the distances d_j (shape (N,)): positive where source j attracts."""
-        if self._n == 0:
-            return np.zeros(0)
-        if self._exponential:
-            terms = self._coef * np.exp(-d[self._owner] * self._inv_length)
-        else:                                   # another exponent p (varp.potentials.shape_slope)
-            terms = self._coef * shape_slope(d[self._owner] * self._inv_length, self._p)
-        return np.bincount(self._owner, weights=terms, minlength=self._n)
+        """dV_j/dd at the distances d_j (shape (..., N) for N sources): positive where source j attracts.
+
+        >>> from varp.manifolds import Euclidean
+        >>> ControlField(Euclidean(2), [Source((1.0, 0.0), Ca=1.0, la=1.0)], 1.0).slopes(np.array([0.0, 1.0])[:, None]).round(4).tolist()
+        [[1.0], [0.3679]]
+        """
+        if self.exponential:
+            return slopes(d, self.k_a, self.l_a, self.k_r, self.l_r)
+        # another exponent p (varp.potentials.shape_slope)
+        return self.k_a * shape_slope(d / self.l_a, self.p) + self.k_r * shape_slope(d / self.l_r, self.p)
 
     def potential_force(self, x) -> np.ndarray:
-        """-grad_x V = sum_j dV_j/dd(d_j) log_x(q_j) / d_j (the sum of eq 42); a source at d = 0 adds 0."""
+        """-grad_x V = sum_j dV_j/dd(d_j) log_x(q_j) / d_j (the sum of eq 42) at x, (k,) or (N, k); a
+        source at d = 0 adds 0. The sum runs over the sources in their order.
+
+        >>> from varp.manifolds import Euclidean
+        >>> ControlField(Euclidean(2), [Source((1.0, 0.0), Ca=1.0, la=1.0)], 1.0).potential_force([0.0, 0.0]).round(4).tolist()
+        [0.3679, 0.0]
+        """
         M = self.manifold
-        if self._n == 0:
-            force = np.zeros(M.ambient_dim)
+        x = np.asarray(x, dtype=float)
+        if len(self.sources) == 0:
+            force = np.zeros(x.shape)
         else:
-            logs = M.log(x, self.Q)                       # (N, k)
-            d = M.norm(x, logs)                           # d(x, q_j) = |log_x(q_j)|_x (eq 33)
+            at = x[..., None, :]
+            logs = M.log(at, self.Q)                      # (..., N, k): log_x(q_j)
+            d = M.norm(at, logs)                          # d(x, q_j) = |log_x(q_j)|_x (eq 33)
             factor = np.where(d > 0.0, self.slopes(d) / np.where(d > 0.0, d, 1.0), 0.0)
-            force = factor @ logs
+            force = (factor[..., None] * logs).sum(axis=-2)
         for term in self.terms:                           # extra potentials, e.g. a boresight cone
             force = force + term.force(M, x)
         return force
 
     def __call__(self, x, v) -> np.ndarray:
-        """u = alpha v_hat - grad_x V (eq 42)."""
-        speed = float(self.manifold.norm(x, v))
-        v_hat = v / speed if speed > 0.0 else np.zeros_like(v)
+        """u = alpha v_hat - grad_x V (eq 42), v_hat = v/|v| (0 for v = 0); x, v (k,) or (N, k)."""
+        v = np.asarray(v, dtype=float)
+        speed = np.asarray(self.manifold.norm(x, v))[..., None]
+        v_hat = np.where(speed > 0.0, v / np.where(speed > 0.0, speed, 1.0), 0.0)
         return self.alpha * v_hat + self.potential_force(x)
 
 
@@ -182,7 +198,7 @@ def potential(manifold: Manifold, sources, points, terms=()) -> np.ndarray:
     >>> V.shape, round(float(V.min()), 6)
     ((5, 9), -3.0)
     """
-    manifold = _check_manifold(manifold)
+    manifold = check_manifold(manifold)
     sources = _check_source_points(manifold, sources)
     pts = np.asarray(points, dtype=float)
     if pts.shape[-1:] != (manifold.ambient_dim,):
@@ -197,8 +213,14 @@ def potential(manifold: Manifold, sources, points, terms=()) -> np.ndarray:
     return total
 
 
-def _check_start(manifold: Manifold, sources, x0) -> None:
-    """Refuse a start where some source's log is undefined (antipodal) or at an obstacle itself."""
+def check_start(manifold: Manifold, sources, x0) -> None:
+    """Refuse a start where some source's log is undefined (antipodal) or at an obstacle itself.
+
+    >>> check_start(Sphere(2), [Source((1.0, 0.0, 0.0), Cr=1.0, lr=0.1)], np.array([1.0, 0.0, 0.0]))
+    Traceback (most recent call last):
+    ...
+    ValueError: x0 = [1.0, 0.0, 0.0] sits on obstacle sources[0] (distance 0), where its repulsion has no direction
+    """
     for i, s in enumerate(sources):
         q = np.asarray(s.position)
         try:
@@ -258,6 +280,22 @@ def check_run(steps, h, mu, k: int) -> tuple[int, float, float]:
     check_memory("steps", steps, (steps + 1) * (2 + 2 * k) * 8 * 2,
                  f"the run's table of {2 + 2 * k} columns per step")
     return steps, h, mu
+
+
+def euler_step(manifold: Manifold, x, v, u, h: float, damp: float):
+    """One step of eq 52 from (x, v) under the control u, one state (k,) or a batch (N, k):
+
+        x^{k+1} = exp_{x^k}(h v^k),   v^{k+1} = P^{x^k -> x^{k+1}}(damp v^k + h u^k),   damp = 1 - h mu
+
+    the scheme's one spelling in numpy, for `simulate` and for a fleet's agents all at once
+    (`varp.mvarp.fleet.simulate`). Through the manifold's checked faces.
+
+    >>> from varp.manifolds import Euclidean
+    >>> [a.tolist() for a in euler_step(Euclidean(2), np.array([0.0, 0.0]), np.array([1.0, 0.0]), np.array([0.0, 1.0]), 0.1, 0.9)]
+    [[0.1, 0.0], [0.9, 0.1]]
+    """
+    x_next = manifold.exp(x, h * v)
+    return x_next, manifold.transport(x, x_next, damp * v + h * u)
 
 
 def heun_step(manifold: Manifold, field: "ControlField", mu: float, h: float, x, v):
@@ -331,7 +369,7 @@ def simulate(manifold: Manifold, sources, x0, v0, alpha: float, mu: float, steps
         On bad input, naming the parameter and value; if a source is antipodal to x0 or x0 sits on
         an obstacle; and via `non_finite_state` if the state stops being finite.
     """
-    manifold = _check_manifold(manifold)
+    manifold = check_manifold(manifold)
     field = ControlField(manifold, sources, alpha, terms)
     steps, h, mu = check_run(steps, h, mu, manifold.ambient_dim)
     if not isinstance(method, str) or method not in METHODS:
@@ -339,7 +377,7 @@ def simulate(manifold: Manifold, sources, x0, v0, alpha: float, mu: float, steps
     x = manifold.check_point("x0", x0)
     v = manifold.check_tangent("v0", x, finite_vector("v0", v0, dim=manifold.ambient_dim))
     check_resolution(manifold, field.sources, field.alpha, mu, h, float(manifold.norm(x, v)))
-    _check_start(manifold, field.sources, x)
+    check_start(manifold, field.sources, x)
 
     k = manifold.ambient_dim
     out = np.empty((steps + 1, 2 + 2 * k))
@@ -351,9 +389,7 @@ def simulate(manifold: Manifold, sources, x0, v0, alpha: float, mu: float, steps
         for n in range(steps):
             try:
                 if method == "euler":
-                    u = field(x, v)
-                    x_next = manifold.exp(x, h * v)
-                    v = manifold.transport(x, x_next, damp * v + h * u)
+                    x_next, v = euler_step(manifold, x, v, field(x, v), h, damp)
                 else:
                     x_next, v = heun_step(manifold, field, mu, h, x, v)
             except NonFiniteValue:

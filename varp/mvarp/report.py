@@ -36,6 +36,14 @@ class SphereReport(C.ClaimsReport):
         Where figures are saved (None: not saved).
     method : str
         The integrator passed to `mvarp.simulate` ("euler", eq 52, by default).
+
+    >>> report = SphereReport("fig15d", {"steps": 10})
+    >>> report.selected, report.setup("fig15d").steps, report.figures_dir
+    (['fig15d'], 10, None)
+    >>> SphereReport("all", {"steps": 10})
+    Traceback (most recent call last):
+    ...
+    ValueError: overrides ['steps'] need a figure or a panel, not experiment = 'all'
     """
 
     def __init__(self, experiment: str = "all", overrides: dict | None = None, figures_dir=None,
@@ -62,15 +70,43 @@ class SphereReport(C.ClaimsReport):
                              f"{SPHERE_TABLE}; figures: {', '.join(figures)}; panels: {', '.join(self.rows)}")
 
     def build_setup(self, panel, overrides):
+        """The `MvarpSetup` of `panel` with `overrides` (`varp.mvarp.setups.sphere_setup`).
+
+        >>> setup = SphereReport("fig15a").build_setup("fig15a", {"steps": 10})
+        >>> setup.steps, setup.alpha, setup.row["overridden"]
+        (10, 1.0, ('steps',))
+        """
         return sphere_setup(panel, overrides, method=self.method)
 
     def compute_metrics(self, run, setup):
+        """The metrics of `varp.mvarp.metrics.metrics` of one run, with the report's settings.
+
+        >>> report = SphereReport("fig15d", {"steps": 10})
+        >>> setup = report.setup("fig15d")
+        >>> m = report.compute_metrics(report.simulate(setup), setup)
+        >>> len(m), round(m["min_target_distance"], 4), m["captured"]
+        (23, 0.7271, 0.0)
+        """
         return metrics(run, setup, self.settings)
 
     def panels_of(self, figure: str) -> list:
+        """The panels (rows of the table) of `figure`, in the table's order.
+
+        >>> report = SphereReport("fig20")
+        >>> report.panels_of("fig20"), report.panels_of("fig17")
+        (['fig20a', 'fig20b', 'fig20c', 'fig20d'], ['fig17'])
+        """
         return [p for p in self.rows if figure_of(p) == figure]
 
     def parameters(self) -> pd.DataFrame:
+        """The parameters of every panel, one row each, with the run's overrides and the obstacles.
+
+        >>> table = SphereReport("fig15d", {"steps": 10}).parameters()
+        >>> table.loc[["fig15d", "fig20b"], ["alpha", "steps", "Cr_O", "overridden", "obstacles"]]
+                alpha  steps Cr_O overridden  obstacles
+        fig15d    4.0     10    -   steps=10          0
+        fig20b    2.0   3000    2          -          3
+        """
         out = self.parameter_table(["alpha", "mu", "steps", "Ca_T", "la_T", "Cr_T", "lr_T", "Cr_O",
                                     "lr_O"], ("Cr_O", "lr_O"))
         out["obstacles"] = [len(self.rows[p]["obstacle_lat"]) for p in self.rows]
@@ -139,6 +175,11 @@ def shared_names(rows) -> list:
 
 
 def marks_note(rows) -> str:
+    """The note that explains the marks of overridden values, when a row has some (else nothing).
+
+    >>> marks_note([{"overridden": ()}]), marks_note([{"overridden": ("mu",)}, {}])
+    ('', ' (* set by this run)')
+    """
     return (" " + OVERRIDDEN_NOTE) if any(r.get("overridden") for r in rows) else ""
 
 

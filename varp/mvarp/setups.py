@@ -1,7 +1,7 @@
 """The S^2 experiments of Figures 15-20 as rows of `data/sphere_experiments.csv` (one row per panel),
 turned into ready-to-run set-ups.
 
-`sphere_setup("fig15a")` reads row fig15a, applies any overrides and returns a `SphereSetup`: the
+`sphere_setup("fig15a")` reads row fig15a, applies any overrides and returns an `MvarpSetup`: the
 manifold, the sources, the initial state x^0, v^0, with `.simulate()` to run it (eq 52). Positions are
 given in degrees of latitude and longitude; v^0 by its speed and its angle from the direction of the
 target (`varp.manifolds.aimed_velocity`).
@@ -36,10 +36,20 @@ SPHERE_SCHEMA = {
 
 
 @dataclass(frozen=True)
-class SphereSetup:
-    """An S^2 M-VARP experiment ready to run (Figures 15-20): the manifold, sources, initial state."""
+class MvarpSetup:
+    """An M-VARP experiment ready to run on any manifold (eqs 40, 42, 52): the S^2 panels of Figures
+    15-20 (`sphere_setup`) and the attitude slews on SO(3) (`varp.attitude.attitude_setup`) alike.
 
-    panel: str
+    name: the row's id (`panel` on S^2, `experiment` on SO(3)); terms: potentials besides the
+    point sources that the run feels (`varp.mvarp.model.ControlField`); scene: what the figures draw
+    besides the sources (the attitude's keep-out cone, felt or not).
+
+    >>> setup = sphere_setup("fig16")
+    >>> setup.name, setup.panel, setup.figure, setup.manifold, len(setup.sources)
+    ('fig16', 'fig16', 'fig16', Sphere(2), 1)
+    """
+
+    name: str
     row: dict
     manifold: object
     target: Source
@@ -52,21 +62,42 @@ class SphereSetup:
     h: float
     overrides: dict = field(default_factory=dict)
     method: str = "euler"
+    terms: tuple = ()
+    scene: dict = field(default_factory=dict)
 
     @property
     def sources(self) -> tuple:
+        """The target, then the obstacles."""
         return (self.target, *self.obstacles)
+
+    @property
+    def panel(self) -> str:
+        """The row's id in data/sphere_experiments.csv (its `panel` column)."""
+        return self.name
+
+    @property
+    def experiment(self) -> str:
+        """The row's id in data/attitude_experiments.csv (its `experiment` column)."""
+        return self.name
 
     @property
     def figure(self) -> str:
         """The figure a panel belongs to: fig15a -> fig15."""
-        return figure_of(self.panel)
+        return figure_of(self.name)
 
-    def simulate(self):
-        """Run `varp.mvarp.model.simulate` (eq 52) on this set-up."""
-        kwargs = {} if self.method == "euler" else {"method": self.method}
+    def simulate(self, steps: int | None = None, h: float | None = None, method: str | None = None):
+        """Run `varp.mvarp.model.simulate` (eq 52, or the set-up's `method`) on this set-up; `steps`,
+        `h` and `method` replace the set-up's own for this run.
+
+        >>> len(sphere_setup("fig16", {"steps": 5}).simulate())
+        6
+        """
+        method = method or self.method
+        kwargs = {} if method == "euler" else {"method": method}
+        if self.terms:
+            kwargs["terms"] = self.terms
         return model.simulate(self.manifold, self.sources, self.x0, self.v0, self.alpha, self.mu,
-                              self.steps, self.h, **kwargs)
+                              self.steps if steps is None else steps, self.h if h is None else h, **kwargs)
 
 
 def figure_of(panel: str) -> str:
@@ -80,7 +111,7 @@ def sphere_rows(path=SPHERE_TABLE) -> dict:
 
 
 def sphere_setup(panel: str, overrides: dict | None = None, path=SPHERE_TABLE,
-                 method: str = "euler", rows: dict | None = None) -> SphereSetup:
+                 method: str = "euler", rows: dict | None = None) -> MvarpSetup:
     """Build the set-up of one row (one panel) of `data/sphere_experiments.csv`.
 
     Positions are given in degrees of latitude and longitude; v^0 by its speed and its angle from
@@ -112,7 +143,7 @@ def sphere_setup(panel: str, overrides: dict | None = None, path=SPHERE_TABLE,
         raise ValueError(f"{where}: the target (target_lat, target_lon) = ({row['target_lat']!r}, "
                          f"{row['target_lon']!r}) is antipodal to the start (x0_lat, x0_lon) = "
                          f"({row['x0_lat']!r}, {row['x0_lon']!r}): {err}") from None
-    setup = SphereSetup(panel=panel, row=row, manifold=S2, target=target, obstacles=obstacles,
+    setup = MvarpSetup(name=panel, row=row, manifold=S2, target=target, obstacles=obstacles,
                         x0=tuple(x0), v0=tuple(v0), alpha=row["alpha"], mu=row["mu"],
                         steps=row["steps"], h=row["h"], overrides=applied, method=method)
     # One step checks every value exactly as the full run will (points, tangency, antipodes, ...).

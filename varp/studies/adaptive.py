@@ -52,7 +52,12 @@ class RefinedGrid:
     """`labels[i, j]` for every cell of an n x n grid; `computed[i, j]` where the cell was run (the
     others were filled from a uniform block or side round them); `table` one row per cell
     (row-major), with the evaluated rows where computed and the `numeric` columns interpolated
-    elsewhere; `levels` the rounds of runs after the lattice (refinement levels, then trace rounds)."""
+    elsewhere; `levels` the rounds of runs after the lattice (refinement levels, then trace rounds).
+
+    >>> grid = refine(5, lambda idx: (np.full(len(idx), "a", dtype=object), None), coarse=4)
+    >>> grid.computed.astype(int).tolist(), grid.table, grid.levels      # one label: its 4 corners run
+    ([[1, 0, 0, 0, 1], [0, 0, 0, 0, 0], [0, 0, 0, 0, 0], [0, 0, 0, 0, 0], [1, 0, 0, 0, 1]], None, 1)
+    """
 
     labels: np.ndarray
     computed: np.ndarray
@@ -61,7 +66,11 @@ class RefinedGrid:
 
 
 def lattice(n: int, stride: int) -> list:
-    """Every `stride`-th index of 0..n-1, and n-1."""
+    """Every `stride`-th index of 0..n-1, and n-1.
+
+    >>> lattice(10, 4), lattice(9, 4)
+    ([0, 4, 8, 9], [0, 4, 8])
+    """
     points = list(range(0, n, stride))
     return points if points[-1] == n - 1 else points + [n - 1]
 
@@ -100,6 +109,16 @@ def refine(n: int, evaluate, numeric=(), coarse: int = 8, margin: int = 0, seeds
         differs from its corners' is refined, so such islands are not filled over.
     trace : bool
         Trace the boundaries and the islands of one cell (step 3); False stops after step 2.
+
+    >>> def evaluate(idx):        # one label, and a column linear in the cell: interpolated exactly
+    ...     return np.full(len(idx), "a", dtype=object), pd.DataFrame({"v": idx.astype(float)})
+    >>> grid = refine(5, evaluate, numeric=("v",), coarse=4)
+    >>> int(grid.computed.sum()), grid.table["v"].tolist()[:7], grid.table.columns.tolist()
+    (4, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0], ['v', 'computed'])
+    >>> refine(5, evaluate, margin=3)
+    Traceback (most recent call last):
+    ...
+    ValueError: margin must be 0, 1 or 2, got 3
     """
     n = positive_int("n", n)
     coarse = positive_int("coarse", coarse)

@@ -31,6 +31,7 @@ import pandas as pd
 import sympy as sp
 from scipy.optimize import minimize
 
+from .. import claims as C
 from ..checks import positive, positive_int
 from ..attitude import attitude_setup
 from ..manifolds import Euclidean
@@ -98,19 +99,37 @@ def kelly_balance() -> dict:
 
 # ----------------------------------------------------------------------------------------- numeric
 def energy(manifold, sources, run: pd.DataFrame, terms=()) -> np.ndarray:
-    """E_k = 1/2 |v_k|^2 + V(x_k) at every row of a run of `varp.mvarp.simulate`."""
+    """E_k = 1/2 |v_k|^2 + V(x_k) at every row of a run of `varp.mvarp.simulate`.
+
+    >>> M, sources = Euclidean(2), [Source((1.0, 0.0), Ca=1.0, la=1.0)]
+    >>> run = mvarp_simulate(M, sources, (0.0, 0.0), (0.1, 0.0), 0.2, 2.0, 10, 0.01)
+    >>> np.round(energy(M, sources, run)[[0, -1]], 6).tolist()     # 0.005 - exp(-1), then lower
+    [-0.362879, -0.363208]
+    """
     X = positions(run)
     return 0.5 * manifold.norm(X, velocities(run)) ** 2 + potential(manifold, sources, X, terms)
 
 
 def power(manifold, run: pd.DataFrame, alpha: float, mu: float) -> np.ndarray:
-    """alpha |v_k| - mu |v_k|^2 at every row: dE/dt of the flow (the module docstring)."""
+    """alpha |v_k| - mu |v_k|^2 at every row: dE/dt of the flow (the module docstring).
+
+    >>> M, sources = Euclidean(2), [Source((1.0, 0.0), Ca=1.0, la=1.0)]
+    >>> run = mvarp_simulate(M, sources, (0.0, 0.0), (0.1, 0.0), 0.2, 2.0, 10, 0.01)
+    >>> np.round(power(M, run, 0.2, 2.0)[[0, -1]], 6).tolist()     # 0 at the start's speed alpha/mu = 0.1
+    [0.0, -0.009052]
+    """
     s = manifold.norm(positions(run), velocities(run))
     return alpha * s - mu * s ** 2
 
 
 def balance_residual(manifold, sources, run: pd.DataFrame, alpha: float, mu: float, terms=()) -> float:
-    """E(T) - E(0) - int_0^T (alpha |v| - mu |v|^2) dt, the integral by the trapezoidal rule (O(h^2))."""
+    """E(T) - E(0) - int_0^T (alpha |v| - mu |v|^2) dt, the integral by the trapezoidal rule (O(h^2)).
+
+    >>> M, sources = Euclidean(2), [Source((1.0, 0.0), Ca=1.0, la=1.0)]
+    >>> run = mvarp_simulate(M, sources, (0.0, 0.0), (0.1, 0.0), 0.2, 2.0, 10, 0.01)
+    >>> round(balance_residual(M, sources, run, 0.2, 2.0), 7)     # eq 52's truncation, O(h)
+    0.0001001
+    """
     E = energy(manifold, sources, run, terms)
     P = power(manifold, run, alpha, mu)
     t = run["t"].to_numpy()
@@ -124,6 +143,13 @@ def residual_orders(simulate, manifold, sources, alpha: float, mu: float, t_fina
     `simulate(steps, h, method)` runs the experiment. Returns one row per (method, h) with the
     residual, and the order fitted by least squares on log |residual| against log h (column order,
     the same on every row of a method).
+
+    >>> M, sources = Euclidean(2), [Source((1.0, 0.0), Ca=1.0, la=1.0)]
+    >>> def simulate(steps, h, method):
+    ...     return mvarp_simulate(M, sources, (0.0, 0.0), (0.1, 0.0), 0.2, 2.0, steps, h, method)
+    >>> table = residual_orders(simulate, M, sources, 0.2, 2.0, t_final=0.1, h_max=0.02, halvings=2)
+    >>> table["steps"].tolist(), table.groupby("method")["order"].first().round(2).to_dict()
+    ([5, 10, 20, 5, 10, 20], {'euler': 1.02, 'heun': 2.03})
     """
     positive("t_final", t_final)
     positive("h_max", h_max)
@@ -146,7 +172,14 @@ def residual_orders(simulate, manifold, sources, alpha: float, mu: float, t_fina
 
 def euler_energy_split(manifold, sources, run: pd.DataFrame, alpha: float, mu: float, terms=()) -> pd.DataFrame:
     """Per step of an eq 52 run: the residual E_{k+1} - E_k - h (alpha|v_k| - mu|v_k|^2), and its two
-    parts h^2/2 |a_k|^2 (kinetic, >= 0) and V(x_{k+1}) - V(x_k) - h <grad V(x_k), v_k> (potential)."""
+    parts h^2/2 |a_k|^2 (kinetic, >= 0) and V(x_{k+1}) - V(x_k) - h <grad V(x_k), v_k> (potential).
+
+    >>> M, sources = Euclidean(2), [Source((1.0, 0.0), Ca=1.0, la=1.0)]
+    >>> run = mvarp_simulate(M, sources, (0.0, 0.0), (0.1, 0.0), 0.2, 2.0, 10, 0.01)
+    >>> split = euler_energy_split(M, sources, run, 0.2, 2.0)
+    >>> split.shape, bool(np.allclose(split["residual"], split["kinetic"] + split["potential"], rtol=1e-6, atol=1e-12))
+    ((10, 3), True)
+    """
     field = ControlField(manifold, sources, alpha, terms)
     X, Vel = positions(run), velocities(run)
     h = float(run["t"].iloc[1] - run["t"].iloc[0])
@@ -168,7 +201,11 @@ MANIFOLDS = ("sphere", "plane", "so3")
 
 
 def energy_rows(path=None) -> dict:
-    """The rows of data/energy_experiments.csv, checked."""
+    """The rows of data/energy_experiments.csv, checked.
+
+    >>> {name: row["manifold"] for name, row in energy_rows().items()}
+    {'energy_sphere': 'sphere', 'energy_plane': 'plane', 'energy_so3': 'so3'}
+    """
     rows = read_table(DATA / "energy_experiments.csv" if path is None else path, ENERGY_SCHEMA)
     for name, row in rows.items():
         if row["manifold"] not in MANIFOLDS:
@@ -179,7 +216,14 @@ def energy_rows(path=None) -> dict:
 def energy_experiment(name: str) -> dict:
     """What `residual_orders` needs for one row: the manifold, sources, terms, alpha, mu and a
     `simulate(steps, h, method)` of the borrowed experiment (the plane: Fig 15a's start and target
-    at (0 0) and (pi/4 0), its velocity aimed as on S^2)."""
+    at (0 0) and (pi/4 0), its velocity aimed as on S^2).
+
+    >>> e = energy_experiment("energy_plane")
+    >>> e["manifold"], e["alpha"], e["mu"], [round(v, 6) for v in e["sources"][0].position]
+    (Euclidean(2), 1.0, 4.0, [0.785398, 0.0])
+    >>> e["simulate"](10, 0.01, "euler").shape
+    (11, 6)
+    """
     rows = energy_rows()
     if name not in rows:
         raise ValueError(f"energy experiment {name!r} is not a row of data/energy_experiments.csv; rows: {', '.join(rows)}")
@@ -205,7 +249,13 @@ def energy_experiment(name: str) -> dict:
 
 
 def orders(name: str) -> pd.DataFrame:
-    """`residual_orders` for one row of data/energy_experiments.csv."""
+    """`residual_orders` for one row of data/energy_experiments.csv.
+
+    >>> orders("energy_torus")
+    Traceback (most recent call last):
+    ...
+    ValueError: energy experiment 'energy_torus' is not a row of data/energy_experiments.csv; rows: energy_sphere, energy_plane, energy_so3
+    """
     e = energy_experiment(name)
     r = e["row"]
     return residual_orders(e["simulate"], e["manifold"], e["sources"], e["alpha"], e["mu"], r["t_final"],
@@ -221,6 +271,12 @@ def trap_gradient(run: pd.DataFrame, sources, tail: float = 1 / 6) -> dict:
     is smallest near x_bar (a local minimum of |grad V|^2 from x_bar, `scipy.optimize.minimize`): a
     critical point if it is 0 there (then the Hessian's eigenvalues tell a minimum, both positive, from
     a saddle), else a flat spot that holds no critical point; and how far the robot strays from it.
+
+    >>> sources = [Source((-1.0, 0.0), Cr=1.0, lr=1.0), Source((1.0, 0.0), Cr=1.0, lr=1.0)]
+    >>> x = np.r_[np.linspace(0.6, 0.0, 10), 0.0, 0.0]        # a path that stops between two repellers
+    >>> d = trap_gradient(pd.DataFrame({"x": x, "y": 0.0 * x}), sources)
+    >>> d["x_bar"], d["trap_gradient_ratio"], d["hessian_eigenvalues"]      # a saddle of V
+    ((0.0, 0.0), 0.0, (-0.736, 0.736))
     """
     if not 0.0 < tail < 1.0:
         raise ValueError(f"tail must be a share of the run in (0, 1), got {tail!r}")
@@ -255,6 +311,11 @@ def loop_energy(panel: str, hs=(0.01, 0.005, 0.0025), settle: float = 0.5) -> pd
     over the last `settle` share of the run (the loops) gives: the mean of the step residual per unit
     time, its kinetic part h/2 |a|^2 (the pump, never negative), the mean speed against alpha/mu and
     the median distance to the target.
+
+    >>> loop_energy("fig15a", hs=(0.0,))         # each h is checked before its run
+    Traceback (most recent call last):
+    ...
+    ValueError: h must be > 0, got 0.0
     """
     base = sphere_setup(panel)
     T = base.steps * base.h
@@ -276,18 +337,36 @@ def loop_energy(panel: str, hs=(0.01, 0.005, 0.0025), settle: float = 0.5) -> pd
 
 
 def cone_guarantee(setup) -> dict:
-    """The energy bound applied to an attitude set-up's Sun cone (`varp.attitude.AttitudeSetup`).
+    """The energy bound applied to an attitude set-up's Sun cone (`varp.mvarp.setups.MvarpSetup`).
 
     E(t) <= E(0) + t alpha^2/(4 mu) (module docstring), while anywhere the boresight is inside the cone
     V >= -sum_j C_a^j + C_r exp(-theta_min/l_r) (each attraction is at least -C_a, each repulsion at
     least 0). When that floor is above the most energy the run can hold, the exact flow cannot enter
     the cone before t = steps x h.
+
+    >>> d = cone_guarantee(attitude_setup("cone"))
+    >>> round(d["most_energy"], 6), round(d["V_floor_in_cone"], 6), d["cannot_enter"]
+    (0.132231, 0.745875, True)
     """
     x0, v0 = np.asarray(setup.x0), np.asarray(setup.v0)
     T = setup.steps * setup.h
     E0 = 0.5 * float(setup.manifold.norm(x0, v0)) ** 2 + float(potential(setup.manifold, setup.sources, x0,
                                                                           setup.terms))
     bound = E0 + T * setup.alpha ** 2 / (4.0 * setup.mu)
-    cone = setup.cone
+    cone = setup.scene["cone"]
     floor = -sum(s.Ca for s in setup.sources) + cone.Cr * math.exp(-math.radians(cone.cone_deg) / cone.lr)
     return dict(T=T, E0=E0, most_energy=bound, V_floor_in_cone=floor, cannot_enter=floor > bound)
+
+
+ENERGY_CLAIMS = DATA / "energy_claims.csv"
+
+
+def energy_claims(orders: dict, trap: dict) -> pd.DataFrame:
+    """data/energy_claims.csv judged: orders {experiment: residual_orders table}, trap (trap_gradient of fig08)
+    (the claims of notebook 09's energy analysis, on the orders and the trap this module measures)."""
+    claims = C.read_claims(ENERGY_CLAIMS, "energy")
+    values = {"fig08": {"trap_gradient_ratio": trap["trap_gradient_ratio"]}}
+    for e, table in orders.items():
+        by = table.groupby("method")["order"].first()
+        values[e] = {f"energy_residual_order_{m}": float(by.get(m, math.nan)) for m in ("euler", "heun")}
+    return C.evaluate(claims, values)

@@ -3,7 +3,7 @@ the study's results and returning a matplotlib `Figure`.
 
     convergence(...)     global error against h for forward Euler, RK4 and the geodesic Heun step
     loop_radius(...)     the loop radius round the target against h, on S^2 and in the plane
-    basin(m, title)      a Kelly map of start points: outcome and arrival time
+    basin(m, run, title) a Kelly map of start points: outcome and arrival time, with the given run
     regimes(m, ...)      an S^2 map over (alpha, C_a): regime and how far from the target it ends
 """
 
@@ -17,7 +17,6 @@ from matplotlib.patches import Circle
 from matplotlib.ticker import NullFormatter
 
 from ..figures import OKABE_ITO, PAGE_HEIGHT, PAGE_WIDTH, VERDICT_COLOUR, styled, symbols, titled, wrap
-from ..kelly import compiled as kelly_compiled
 
 #: The colour of each outcome of a map.
 #: The colour of each outcome of a map: Okabe and Ito's colour-blind-safe palette, with a lightness that
@@ -128,13 +127,12 @@ def _interpolated(m) -> str:
 
 
 @styled
-def basin(m, title: str, claims=None) -> Figure:
+def basin(m, run, title: str, claims=None) -> Figure:
     """Outcome and arrival-time maps of a Kelly basin (`varp.studies.maps.OutcomeMap`), with the
-    obstacles, the target and the figure's own run; `claims` (its rows of data/corridor_claims.csv,
-    judged) puts each claim's verdict under the title."""
+    obstacles, the target and `run`, the figure's own run (`m.figure_run()`); `claims` (its rows of
+    data/corridor_claims.csv, judged) puts each claim's verdict under the title."""
     setup, row = m.setup, m.row
     extent = (row["x_min"], row["x_max"], row["y_min"], row["y_max"])
-    run = kelly_compiled.trajectory(setup)
     fig = Figure(figsize=(PAGE_WIDTH, 4.2), layout="constrained")
     body = titled(fig, f"{symbols(title)}: {m.shape[0]} × {m.shape[1]} starts, $t_f$ = {setup.t_final:g} s",
                   claims, "data/corridor_claims.csv", body_height=4.0)

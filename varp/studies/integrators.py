@@ -111,7 +111,7 @@ def kelly_rates(setup):
     src = np.array([kelly_compiled.source_row(s) for s in setup.sources], dtype=float)
     m, mu, J, psi, r_f = kelly_compiled.robot_array(setup.robot)
     alpha = float(setup.alpha)
-    stage = kelly_compiled._kelly_stage
+    stage = kelly_compiled.kelly_stage
 
     def rhs(t, y):
         return stage(src, alpha, m, mu, J, psi, r_f, y[0], y[1], y[2], y[3], y[4], y[5])[:6]

@@ -21,7 +21,7 @@ from .. import claims as C
 from ..checks import check_memory, choice, flag, folder, positive, positive_int
 from ..batch import check_scheduler, dask_client  # noqa: F401 (dask_client: notebook 06 calls M.dask_client)
 from ..kelly import compiled as kelly_compiled
-from ..kelly.metrics import lateral_deviation
+from ..trajectory import lateral_deviation
 from ..kelly.metrics import metrics as kelly_metrics
 from ..kelly.setups import kelly_setup
 from ..mvarp import compiled as sphere_compiled
@@ -52,7 +52,11 @@ SPHERE_CATEGORIES = ("reaches", "orbits", "wanders", "collided")
 
 
 def map_rows(path=None) -> dict:
-    """The rows of `data/maps.csv`, checked (provenance included)."""
+    """The rows of `data/maps.csv`, checked (provenance included).
+
+    >>> sorted(map_rows())[:3], map_rows()["basin_fig08"]["x_param"]
+    (['basin_fig08', 'basin_fig08_corridor', 'basin_fig08_doorway'], 'start_x')
+    """
     path = DATA / "maps.csv" if path is None else path
     rows = read_table(path, MAPS_SCHEMA, id_column="map", descriptive=MAPS_DESCRIPTIVE)
     for name, row in rows.items():
@@ -73,7 +77,11 @@ def map_rows(path=None) -> dict:
 
 
 def map_axes(row: dict, grid_n: int) -> tuple[np.ndarray, np.ndarray]:
-    """The cell centres along x and y: grid_n equal cells spanning [x_min, x_max] x [y_min, y_max]."""
+    """The cell centres along x and y: grid_n equal cells spanning [x_min, x_max] x [y_min, y_max].
+
+    >>> [a.tolist() for a in map_axes({"x_min": 0.0, "x_max": 1.0, "y_min": -1.0, "y_max": 1.0}, 4)]
+    [[0.125, 0.375, 0.625, 0.875], [-0.75, -0.25, 0.25, 0.75]]
+    """
     grid_n = positive_int("grid_n", grid_n)
     k = (np.arange(grid_n) + 0.5) / grid_n
     return (row["x_min"] + k * (row["x_max"] - row["x_min"]),
@@ -81,7 +89,11 @@ def map_axes(row: dict, grid_n: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def classify_kelly(table) -> np.ndarray:
-    """reached / trapped (timed out: never within the arrival radius by t_final) / collided."""
+    """reached / trapped (timed out: never within the arrival radius by t_final) / collided.
+
+    >>> classify_kelly(pd.DataFrame({"outcome": ["reached", "timed_out", "collided"]})).tolist()
+    ['reached', 'trapped', 'collided']
+    """
     return np.where(table["outcome"] == "timed_out", "trapped", table["outcome"]).astype(object)
 
 
@@ -92,6 +104,12 @@ def classify_sphere(table, capture_radius: float, far_radius: float) -> np.ndarr
     wanders   not that, and the median distance to the target over the second half > `far_radius`
     orbits    neither: stays round the target without being captured
     collided  came within the collision radius of an obstacle
+
+    >>> table = pd.DataFrame({"arrival_step": [3, None, None, 5], "capture_step": [4, None, None, None],
+    ...                       "median_distance_second_half": [0.01, 0.9, 0.1, 0.1],
+    ...                       "outcome": ["reached", "timed_out", "timed_out", "collided"]})
+    >>> classify_sphere(table, capture_radius=0.2, far_radius=0.5).tolist()
+    ['reaches', 'wanders', 'orbits', 'collided']
     """
     reaches = (table["arrival_step"].notna() & table["capture_step"].notna()).to_numpy()
     far = (table["median_distance_second_half"] > far_radius).to_numpy()
@@ -107,6 +125,12 @@ class OutcomeMap:
     x_param, y_param, labels, categories, table (one row per cell, row-major over (y, x): the
     batch's summary where the cell was run, its numeric columns interpolated where it was not),
     computed (cells run), work (trajectory-steps run).
+
+    >>> labels = np.array([["reached", "reached", "trapped"], ["collided", "trapped", "trapped"]])
+    >>> m = OutcomeMap("toy", {"x_param": "start_x", "y_param": "start_y"}, None, np.arange(3.0), np.arange(2.0),
+    ...                labels, KELLY_CATEGORIES, None)
+    >>> m.x_param, int(m.computed.sum()), m.label_at(0.0, 1.0)
+    ('start_x', 6, 'collided')
     """
 
     def __init__(self, name, row, setup, x, y, labels, categories, table, computed=None, work=None):
@@ -121,31 +145,72 @@ class OutcomeMap:
 
     @property
     def shape(self) -> tuple:
+        """(cells along y, cells along x).
+
+        >>> labels = np.array([["reached", "reached", "trapped"], ["collided", "trapped", "trapped"]])
+        >>> m = OutcomeMap("toy", {"x_param": "start_x", "y_param": "start_y"}, None, np.arange(3.0), np.arange(2.0),
+        ...                labels, KELLY_CATEGORIES, None)
+        >>> m.shape
+        (2, 3)
+        """
         return self.labels.shape
 
+    def figure_run(self):
+        """The run of the map's own experiment from its figure's start (`varp.kelly.compiled.trajectory`),
+        the path a basin figure draws over the map."""
+        return kelly_compiled.trajectory(self.setup)
+
     def counts(self):
-        """Cells and share of the map per category."""
+        """Cells and share of the map per category.
+
+        >>> labels = np.array([["reached", "reached", "trapped"], ["collided", "trapped", "trapped"]])
+        >>> m = OutcomeMap("toy", {"x_param": "start_x", "y_param": "start_y"}, None, np.arange(3.0), np.arange(2.0),
+        ...                labels, KELLY_CATEGORIES, None)
+        >>> m.counts().to_dict("list")
+        {'outcome': ['reached', 'trapped', 'collided'], 'cells': [2, 3, 1], 'share': [0.333, 0.5, 0.167]}
+        """
         n = self.labels.size
         cells = [int(np.count_nonzero(self.labels == c)) for c in self.categories]
         return pd.DataFrame({"outcome": self.categories, "cells": cells,
                              "share": [round(c / n, 3) for c in cells]})
 
     def codes(self) -> np.ndarray:
-        """labels as integer codes (index in `categories`), for colouring."""
+        """labels as integer codes (index in `categories`), for colouring.
+
+        >>> labels = np.array([["reached", "reached", "trapped"], ["collided", "trapped", "trapped"]])
+        >>> m = OutcomeMap("toy", {"x_param": "start_x", "y_param": "start_y"}, None, np.arange(3.0), np.arange(2.0),
+        ...                labels, KELLY_CATEGORIES, None)
+        >>> m.codes().tolist()
+        [[0, 0, 1], [2, 1, 1]]
+        """
         out = np.full(self.labels.shape, -1, dtype=int)
         for k, c in enumerate(self.categories):
             out[self.labels == c] = k
         return out
 
     def label_at(self, x: float, y: float) -> str:
-        """The outcome of the cell holding (x, y) (the nearest cell centre)."""
+        """The outcome of the cell holding (x, y) (the nearest cell centre).
+
+        >>> labels = np.array([["reached", "reached", "trapped"], ["collided", "trapped", "trapped"]])
+        >>> m = OutcomeMap("toy", {"x_param": "start_x", "y_param": "start_y"}, None, np.arange(3.0), np.arange(2.0),
+        ...                labels, KELLY_CATEGORIES, None)
+        >>> m.label_at(1.9, 0.2), m.label_at(-5.0, 9.0)
+        ('trapped', 'collided')
+        """
         ix = int(np.argmin(np.abs(self.x - x)))
         iy = int(np.argmin(np.abs(self.y - y)))
         return str(self.labels[iy, ix])
 
     def share_near(self, x: float, y: float, rx: float, ry: float | None = None) -> tuple[str, float, int]:
         """(outcome at (x, y), share of the cells within the ellipse of half-axes rx, ry round it that
-        have the same outcome, how many cells that is): how typical the point's outcome is nearby."""
+        have the same outcome, how many cells that is): how typical the point's outcome is nearby.
+
+        >>> labels = np.array([["reached", "reached", "trapped"], ["collided", "trapped", "trapped"]])
+        >>> m = OutcomeMap("toy", {"x_param": "start_x", "y_param": "start_y"}, None, np.arange(3.0), np.arange(2.0),
+        ...                labels, KELLY_CATEGORIES, None)
+        >>> m.share_near(2.0, 1.0, 1.0), m.share_near(1.0, 0.0, 1.0)
+        (('trapped', 1.0, 3), ('reached', 0.5, 4))
+        """
         ry = rx if ry is None else ry
         X, Y = np.meshgrid(self.x, self.y)
         inside = ((X - x) / rx) ** 2 + ((Y - y) / ry) ** 2 <= 1.0
@@ -155,14 +220,29 @@ class OutcomeMap:
 
 
 def trajectory_steps(table: pd.DataFrame, h: float | None = None) -> np.ndarray:
-    """The steps each trajectory of a batch ran: t_end / h + 1 (Kelly) or last_step + 1 (S^2)."""
+    """The steps each trajectory of a batch ran: t_end / h + 1 (Kelly) or last_step + 1 (S^2).
+
+    >>> trajectory_steps(pd.DataFrame({"t_end": [0.1, 0.05]}), h=0.01).tolist()
+    [11.0, 6.0]
+    >>> trajectory_steps(pd.DataFrame({"last_step": [9, 4]})).tolist()
+    [10.0, 5.0]
+    """
     if "last_step" in table:
         return table["last_step"].to_numpy(dtype=float) + 1.0
     return np.round(table["t_end"].to_numpy(dtype=float) / h) + 1.0
 
 
 def agreement(m: OutcomeMap, brute: OutcomeMap) -> dict:
-    """How an adaptive map compares with the brute-force map of the same grid."""
+    """How an adaptive map compares with the brute-force map of the same grid.
+
+    >>> labels = np.array([["reached", "trapped"], ["trapped", "trapped"]])
+    >>> m = OutcomeMap("toy", {"x_param": "x", "y_param": "y"}, None, np.arange(2.0), np.arange(2.0), labels,
+    ...                KELLY_CATEGORIES, None, computed=np.array([[True, False], [True, True]]), work=30.0)
+    >>> brute = OutcomeMap("brute", m.row, None, m.x, m.y, np.full((2, 2), "trapped"), KELLY_CATEGORIES, None, work=40.0)
+    >>> a = agreement(m, brute)
+    >>> a["cells run"], a["share of brute-force steps"], a["cells agreeing with brute force"]
+    (3, 0.75, 0.75)
+    """
     return {"map": m.name, "cells": m.labels.size, "cells run": int(m.computed.sum()),
             "share of cells run": round(float(m.computed.mean()), 3),
             "trajectory-steps": int(m.work), "share of brute-force steps": round(m.work / brute.work, 3),
@@ -193,6 +273,11 @@ def outcome_map(name: str, grid_n: int | None = None, full_size: bool = False, m
         default: the row's margin).
     client, workers, chunk_size, progress
         As in `varp.kelly.compiled.batch`.
+
+    >>> outcome_map("basin_fig10")
+    Traceback (most recent call last):
+    ...
+    ValueError: map 'basin_fig10' is not in data/maps.csv; known: basin_fig08, basin_fig09, sphere_alpha_Ca, basin_fig08_corridor, basin_fig08_doorway
     """
     rows = map_rows(path)
     if name not in rows:
@@ -257,7 +342,14 @@ def _starts_in_obstacles(setup, row, vary) -> np.ndarray:
 
 
 def behind_barrier(m: OutcomeMap) -> np.ndarray:
-    """Mask of a Kelly map's starts on the figure's side of its barrier (the line through its end obstacles)."""
+    """Mask of a Kelly map's starts on the figure's side of its barrier (the line through its end obstacles).
+
+    >>> xy = np.array([0.0, 12.0])                 # Fig 8: start (0, 0), barrier between it and (12, 12)
+    >>> m = OutcomeMap("toy", {"x_param": "start_x", "y_param": "start_y"}, kelly_setup("fig08"), xy, xy,
+    ...                np.full((2, 2), "reached"), KELLY_CATEGORIES, None)
+    >>> behind_barrier(m).tolist()
+    [[True, True], [True, False]]
+    """
     first, last = m.setup.obstacles[0].position, m.setup.obstacles[-1].position
     X, Y = np.meshgrid(m.x, m.y)
     side = np.sign(lateral_deviation(X, Y, first, last))
@@ -282,7 +374,14 @@ def typical(m: OutcomeMap, radius: float) -> dict:
 def panel_regimes(m: OutcomeMap, other: OutcomeMap | None, other_name: str | None, panels, rows: dict,
                   near_fraction: float) -> pd.DataFrame:
     """For each S^2 panel: its cell's regime, how many cells within +-near_fraction of its (alpha, C_a)
-    share it, and its regime under the other scheme's map."""
+    share it, and its regime under the other scheme's map.
+
+    >>> m = OutcomeMap("s2", {"x_param": "alpha", "y_param": "Ca_T"}, None, np.array([1.0, 2.0]), np.array([1.0, 3.0]),
+    ...                np.array([["reaches", "orbits"], ["orbits", "orbits"]]), SPHERE_CATEGORIES[:3], None)
+    >>> table = panel_regimes(m, m, "heun", ["p"], {"p": {"alpha": 2.0, "Ca_T": 3.0}}, 1.0)
+    >>> table.columns[-2:].tolist(), table.iloc[0, 3:].tolist()
+    (['cells within 100 % alike', 'regime (heun)'], ['orbits', '75 % of 4', 'orbits'])
+    """
     table = []
     for p in panels:
         a, c = rows[p]["alpha"], rows[p]["Ca_T"]
@@ -297,7 +396,14 @@ def panel_regimes(m: OutcomeMap, other: OutcomeMap | None, other_name: str | Non
 
 def check_parameters(*, figures_dir, full_size, grid_n, workers, scheduler, sphere_compare, near_radius,
                      near_fraction, adaptive, compare_brute_force, path=None) -> None:
-    """Every parameter of notebook 06, checked: a ValueError naming the first bad one."""
+    """Every parameter of notebook 06, checked: a ValueError naming the first bad one.
+
+    >>> check_parameters(figures_dir=None, full_size=False, grid_n=None, workers=0, scheduler=None, sphere_compare=None,
+    ...                  near_radius=1.0, near_fraction=0.1, adaptive=True, compare_brute_force=False)
+    Traceback (most recent call last):
+    ...
+    ValueError: workers must be a whole number > 0, got 0
+    """
     folder("figures_dir", figures_dir)
     flag("full_size", full_size)
     flag("adaptive", adaptive)
@@ -318,7 +424,11 @@ def check_parameters(*, figures_dir, full_size, grid_n, workers, scheduler, sphe
 
 
 def map_table(path=None) -> pd.DataFrame:
-    """The rows of data/maps.csv in short: what each map varies, over what, at which sizes and radii."""
+    """The rows of data/maps.csv in short: what each map varies, over what, at which sizes and radii.
+
+    >>> map_table().loc["basin_fig08"].tolist()
+    ['kelly', 'fig08', 'start_x', -4.0, 16.0, 'start_y', -4.0, 16.0, 100, 24, 0.5, 0.25]
+    """
     return pd.DataFrame(map_rows(path)).T[["model", "experiment", "x_param", "x_min", "x_max", "y_param", "y_min",
                                            "y_max", "grid_n", "ci_grid_n", "arrival_radius", "collision_radius"]]
 
@@ -327,7 +437,14 @@ CORRIDOR_CLAIMS = DATA / "corridor_claims.csv"
 
 
 def rescued_share(outcomes: OutcomeMap, reference: OutcomeMap) -> float:
-    """Of the cells `reference` shows trapped, the share that reach the target on `outcomes` (same grid)."""
+    """Of the cells `reference` shows trapped, the share that reach the target on `outcomes` (same grid).
+
+    >>> row, x, K = {"x_param": "start_x", "y_param": "start_y"}, np.arange(2.0), KELLY_CATEGORIES
+    >>> ref = OutcomeMap("ref", row, None, x, x, np.array([["trapped", "trapped"], ["reached", "trapped"]]), K, None)
+    >>> new = OutcomeMap("new", row, None, x, x, np.array([["reached", "trapped"], ["reached", "reached"]]), K, None)
+    >>> round(rescued_share(new, ref), 6)        # 2 of the 3 trapped cells
+    0.666667
+    """
     if outcomes.shape != reference.shape:
         raise ValueError(f"maps {outcomes.name} {outcomes.shape} and {reference.name} {reference.shape} "
                          "are not on the same grid")

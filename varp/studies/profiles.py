@@ -65,7 +65,13 @@ def _metrics(model: str, experiment: str, p: float) -> dict:
 def verdicts(figure: str, p: float = 2.0) -> pd.DataFrame:
     """Every claim of `figure` (a key of FIGURES) judged, by its kind, on runs under the profile of
     exponent p: the claims table of `varp.claims.evaluate`, with the verdict recorded under eq 4
-    (`expected`) beside the new one (`verdict`)."""
+    (`expected`) beside the new one (`verdict`).
+
+    >>> verdicts("fig99")
+    Traceback (most recent call last):
+    ...
+    ValueError: figure must be one of ['fig03', 'fig08', 'fig17', 'swarm_regimes'], got 'fig99'
+    """
     if figure not in FIGURES:
         raise ValueError(f"figure must be one of {sorted(FIGURES)}, got {figure!r}")
     p = positive("p", p)
@@ -77,14 +83,26 @@ def verdicts(figure: str, p: float = 2.0) -> pd.DataFrame:
 
 def same_verdict_share(table: pd.DataFrame) -> float:
     """The share of a `verdicts` table's claims (by-construction ones aside) whose verdict is the one
-    recorded under eq 4."""
+    recorded under eq 4.
+
+    >>> table = pd.DataFrame({"cls": ["construction", "absolute", "absolute", "comparative"],
+    ...                       "verdict": ["holds", "holds", "fails", "holds"], "expected": ["fails", *["holds"] * 3]})
+    >>> round(same_verdict_share(table), 6)        # the by-construction claim aside: 2 of 3
+    0.666667
+    """
     t = table[table["cls"] != "construction"]
     return float((t["verdict"] == t["expected"]).mean()) if len(t) else float("nan")
 
 
 def profile_table(p: float = 2.0) -> tuple[pd.DataFrame, dict]:
     """`data/profile_claims.csv` judged under the profile of exponent p: the claims table (one row per
-    figure, metric `same_verdict_share`), and {figure: its `verdicts` table}."""
+    figure, metric `same_verdict_share`), and {figure: its `verdicts` table}.
+
+    >>> profile_table(p=0.0)        # p is checked before any figure runs
+    Traceback (most recent call last):
+    ...
+    ValueError: p must be > 0, got 0.0
+    """
     claims = C.read_claims(PROFILE_CLAIMS, "profile")
     tables = {c["experiment"]: verdicts(c["experiment"], p) for c in claims}
     found = {f: {"same_verdict_share": same_verdict_share(t)} for f, t in tables.items()}

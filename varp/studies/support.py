@@ -66,7 +66,11 @@ STATED = {"kelly": ("alpha", "Ca_T", "la_T", "Cr_O", "lr_O"),
 
 def read_priors(model: str, path=PRIORS, prior: str = "broad") -> list[dict]:
     """The rows of `data/unstated_priors.csv` for `model`, checked: low <= chosen <= high, and the
-    narrow range inside the broad one. `prior` "narrow" gives each value its narrow range."""
+    narrow range inside the broad one. `prior` "narrow" gives each value its narrow range.
+
+    >>> [(p["name"], p["low"], p["high"]) for p in read_priors("sphere_fleet", prior="narrow")]
+    [('start_spacing', 0.9, 1.1), ('aim_offset_deg', -5.0, 5.0), ('mu', 4.0, 5.0)]
+    """
     model = choice("model", model, PRIOR_MODELS)
     prior = choice("prior", prior, PRIORS_NAMES)
     path = Path(path)
@@ -103,7 +107,11 @@ def read_priors(model: str, path=PRIORS, prior: str = "broad") -> list[dict]:
 
 
 def draw_values(priors: list[dict], seed: int) -> dict:
-    """One draw: every prior's value, uniform in its range, from a generator seeded by `seed`."""
+    """One draw: every prior's value, uniform in its range, from a generator seeded by `seed`.
+
+    >>> {k: round(v, 6) for k, v in draw_values([{"name": "a", "low": 0.0, "high": 1.0}], seed=0).items()}
+    {'a': 0.956002}
+    """
     rng = np.random.default_rng([10, int(seed)])
     return {p["name"]: float(rng.uniform(p["low"], p["high"])) for p in priors}
 
@@ -200,6 +208,11 @@ def prior_pairs(prior: str = "narrow") -> pd.DataFrame:
       robot flies the same route, longer or shorter), which must stay in every reading's window;
     - the obstacle's place along the route and `around_time`: likewise, in proportion to it;
     - the route's scale and `reaches`: Fig 2's arrival time times the scale must stay within t_f.
+
+    >>> prior_pairs("wide")
+    Traceback (most recent call last):
+    ...
+    ValueError: prior must be one of ('narrow', 'broad'), got 'wide'
     """
     prior = choice("prior", prior, PRIORS_NAMES)
     listed = read_priors("kelly", prior=prior)
@@ -274,6 +287,11 @@ def support(model: str, draws: int, *, mode: str = "unstated", seed: int = 0, sp
     independent factors in [1 - spread, 1 + spread]. `readings` gives the share under each of the
     claim's other readings, `robust_share` the share of draws in which every reading agrees. With
     `with_drivers` (mode "unstated"), also each claim's main driver (`drivers`): (table, drivers).
+
+    >>> support("kelly", draws=0)
+    Traceback (most recent call last):
+    ...
+    ValueError: draws must be a whole number >= 1 (and at most 1e+100), got 0
     """
     model = choice("model", model, PRIOR_MODELS)
     mode = choice("mode", mode, MODES)
@@ -379,14 +397,24 @@ def drivers(model: str, prior: str, claims: list, flags: list, values: list, pri
 def typical(verdict: str, fraction: float) -> str:
     """Whether the verdict at our geometry is the one most draws give (fixed before any draw):
     "typical" when it holds and holds in at least half the draws, or fails and holds in fewer than
-    half; "lucky" otherwise; an inconclusive verdict is "-"."""
+    half; "lucky" otherwise; an inconclusive verdict is "-".
+
+    >>> typical("holds", 0.3), typical("fails", 0.3), typical("inconclusive", 0.9)
+    ('lucky', 'typical', '-')
+    """
     if verdict == "inconclusive":
         return "-"
     return "typical" if (verdict == "holds") == (fraction >= 0.5) else "lucky"
 
 
 def write_support(tables: list[pd.DataFrame], path=SUPPORT) -> Path:
-    """Write the support tables of both models to one CSV, atomically."""
+    """Write the support tables of both models to one CSV, atomically.
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     read_support(write_support([pd.DataFrame({"a": [1]}), pd.DataFrame({"a": [2]})], Path(d) / "s.csv"))["a"].tolist()
+    [1, 2]
+    """
     table = pd.concat(tables, ignore_index=True)
     with atomic_path(path, ".csv") as tmp:
         table.to_csv(tmp, index=False, lineterminator="\n")
@@ -394,14 +422,22 @@ def write_support(tables: list[pd.DataFrame], path=SUPPORT) -> Path:
 
 
 def read_support(path=SUPPORT) -> pd.DataFrame:
-    """The committed support table (computed by `make figures`)."""
+    """The committed support table (computed by `make figures`).
+
+    >>> read_support().columns[:6].tolist()
+    ['model', 'prior', 'experiment', 'claim', 'source', 'verdict']
+    """
     return pd.read_csv(path)
 
 
 def check_parameters(draws, robustness_draws, seed, workers, write_dir, scheduler=None, profile_study=True) -> tuple:
     """Notebook 07's parameters, checked before anything runs: numbers of draws >= 0 (0: read the
     committed tables), a seed >= 0, workers >= 1, write_dir None or a folder name, scheduler None
-    or a Dask scheduler's address ("tcp://host:8786"), and profile_study True or False."""
+    or a Dask scheduler's address ("tcp://host:8786"), and profile_study True or False.
+
+    >>> check_parameters(0, 0, seed=0, workers=1, write_dir=None)
+    (0, 0, 0, 1, None, None, True)
+    """
     check_scheduler(scheduler)
     return (whole_number("draws", draws, 0), whole_number("robustness_draws", robustness_draws, 0),
             whole_number("seed", seed, 0), positive_int("workers", workers), folder("write_dir", write_dir),
@@ -449,5 +485,10 @@ def both_priors(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def lowest(table: pd.DataFrame, n: int = 10) -> pd.DataFrame:
-    """The n claims with the lowest support (ties: the narrower interval's first)."""
+    """The n claims with the lowest support (ties: the narrower interval's first).
+
+    >>> table = pd.DataFrame({"holds_fraction": [0.9, 0.2, 0.2], "ci_high": [1.0, 0.5, 0.4], "model": "k", "experiment": list("abc")})
+    >>> lowest(table, 2)["experiment"].tolist()
+    ['c', 'b']
+    """
     return table.sort_values(["holds_fraction", "ci_high", "model", "experiment"], kind="stable").head(n)

@@ -4,7 +4,7 @@
 the model's own code, compiled. With `NUMBA_DISABLE_JIT=1` the same loops run in Python (slowly) and
 give the same numbers.
 
-Two pair loops: `_potential_forces` sums every pair (N (N - 1) / 2 per step), `_cutoff_forces` only the
+Two pair loops: `potential_forces` sums every pair (N (N - 1) / 2 per step), `cutoff_forces` only the
 pairs closer than a cut-off r_c, found through a cell list (a hashed grid of buckets of side r_c, so a
 particle's partners lie in its own bucket and the eight round it). Beyond r_c = k max(l_a, l_r) every
 term of eq 2's slope is below e^-k of its value at contact; `tests/test_swarm.py` holds the cut-off sum
@@ -18,20 +18,26 @@ import math
 import numpy as np
 from numba import njit
 
+from ..potentials import slope
+
+
+_exponential_slope = njit(cache=True, nogil=True)(slope)     # eq 2's dV/dd, varp.potentials.slope
+
 
 @njit(cache=True, nogil=True)
 def _slope(d, k_a, l_a, k_r, l_r, p):
-    """dV/dd of eq 2 at d, > 0 where it attracts; with another exponent p (section 2.1's other forms,
-    `varp.potentials.decay_slope`) each exponential takes p (d/l)^(p-1) and (d/l)^p."""
+    """dV/dd of eq 2 at d, > 0 where it attracts (`varp.potentials.slope`); with another exponent p
+    (section 2.1's other forms, `varp.potentials.decay_slope`) each exponential takes p (d/l)^(p-1)
+    and (d/l)^p."""
     if p == 1.0:
-        return k_a * math.exp(-d / l_a) + k_r * math.exp(-d / l_r)
+        return _exponential_slope(d, k_a, l_a, k_r, l_r)
     ra = d / l_a
     rr = d / l_r
     return k_a * p * ra ** (p - 1.0) * math.exp(-ra ** p) + k_r * p * rr ** (p - 1.0) * math.exp(-rr ** p)
 
 
 @njit(cache=True, nogil=True)
-def _potential_forces(x, k_a, l_a, k_r, l_r, force, p=1.0):
+def potential_forces(x, k_a, l_a, k_r, l_r, force, p=1.0):
     """force[i] = -grad_i V (eq 2), each pair once: the force on i from j is minus the one on j from i."""
     n = x.shape[0]
     for i in range(n):
@@ -83,7 +89,7 @@ def _bucket(value, cutoff, buckets):
 
 
 @njit(cache=True, nogil=True)
-def _cutoff_forces(x, k_a, l_a, k_r, l_r, cutoff, force, head, following, p=1.0):
+def cutoff_forces(x, k_a, l_a, k_r, l_r, cutoff, force, head, following, p=1.0):
     """force[i] = -grad_i V (eq 2) summed over the pairs closer than `cutoff`, each pair once.
 
     A cell list: particle i goes into bucket (b_x, b_y) of a `head.shape[0]`-square hashed grid of
@@ -131,11 +137,11 @@ def _record(x, v, xs, vs, frame):
 
 
 @njit(cache=True, nogil=True)
-def _integrate(x, v, steps, h, alpha, beta, mass, k_a, l_a, k_r, l_r, record_every, xs, vs, cutoff=0.0, p=1.0):
+def integrate(x, v, steps, h, alpha, beta, mass, k_a, l_a, k_r, l_r, record_every, xs, vs, cutoff=0.0, p=1.0):
     """Semi-implicit Euler for eq 1, in place on x, v; frames into xs, vs. Returns -1, or the failing step.
 
-    `cutoff` 0 sums every pair (`_potential_forces`); a length > 0 only the pairs closer than it
-    (`_cutoff_forces`, on a grid of about N buckets, at least 3 a side).
+    `cutoff` 0 sums every pair (`potential_forces`); a length > 0 only the pairs closer than it
+    (`cutoff_forces`, on a grid of about N buckets, at least 3 a side).
     """
     n = x.shape[0]
     force = np.empty((n, 2))
@@ -146,9 +152,9 @@ def _integrate(x, v, steps, h, alpha, beta, mass, k_a, l_a, k_r, l_r, record_eve
     frame = 1
     for step in range(1, steps + 1):
         if cutoff > 0.0:
-            _cutoff_forces(x, k_a, l_a, k_r, l_r, cutoff, force, head, following, p)
+            cutoff_forces(x, k_a, l_a, k_r, l_r, cutoff, force, head, following, p)
         else:
-            _potential_forces(x, k_a, l_a, k_r, l_r, force, p)
+            potential_forces(x, k_a, l_a, k_r, l_r, force, p)
         finite = True
         for i in range(n):
             vx = v[i, 0]

@@ -41,6 +41,13 @@ def snapshots(run, times=None, *, window=None, arrow_length=None, title=None, li
     (`varp.swarm.setups.regime_limits`) the title ends with the regime the run ends in
     (`varp.swarm.metrics.classify`), and the arrows take that regime's colour. With `claims` (a claims
     table) a header gives each claim's verdict under the title.
+
+    >>> from varp.swarm.model import LEVINE
+    >>> x = np.arange(3.0)[:, None, None] + np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    >>> run = SwarmRun(t=np.array([0.0, 1.0, 2.0]), x=x, v=np.ones_like(x), params=LEVINE)
+    >>> fig = snapshots(run, times=[0.0, 2.0], title="a flock")
+    >>> [ax.get_title() for ax in fig.axes]
+    ['t = 0\\nP = 1.00, M = 0.00', 't = 2\\nP = 1.00, M = 0.00']
     """
     idx = _frame_indices(run, times)
     cruise = run.params["alpha"] / run.params["beta"]
@@ -76,7 +83,14 @@ def snapshots(run, times=None, *, window=None, arrow_length=None, title=None, li
 @styled
 def order_parameters(runs, *, title=None, claims=None) -> Figure:
     """P(t) and M(t): `runs` is a SwarmRun or a {label: SwarmRun} dict; a label that names a regime
-    gets that regime's colour (the same in every figure of the swarm)."""
+    gets that regime's colour (the same in every figure of the swarm).
+
+    >>> from varp.swarm.model import LEVINE
+    >>> x = np.arange(3.0)[:, None, None] + np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])
+    >>> fig = order_parameters({"flock": SwarmRun(t=np.arange(3.0), x=x, v=np.ones_like(x), params=LEVINE)})
+    >>> [ax.get_ylabel() for ax in fig.axes], fig.axes[0].lines[0].get_ydata().tolist()
+    (['polarisation P', 'angular momentum M'], [1.0, 1.0, 1.0])
+    """
     if isinstance(runs, SwarmRun):
         runs = {None: runs}
     fig = Figure(figsize=(PAGE_WIDTH, 2.6), layout="constrained")
@@ -116,6 +130,12 @@ def phase_diagram(table, *, title=None, claims=None) -> Figure:
     were filled from a uniform block round them), its size the share of seeds that agree. The dashed
     curve is the H-stability boundary C l^2 = 1 of D'Orsogna et al. (2-D): catastrophic below-left,
     H-stable above-right.
+
+    >>> import pandas as pd
+    >>> cells = pd.DataFrame({"C": [0.5, 0.5, 2.0, 2.0], "l": [0.2, 0.8, 0.2, 0.8], "computed": [1, 1, 1, 0],
+    ...                       "regime": ["collapse", "flock", "mill", "dispersed"], "share": [1.0, 1.0, 0.67, 1.0]})
+    >>> [t.get_text() for t in phase_diagram(cells).legends[0].get_texts()][-1]
+    'run (3 of 4 cells; size: majority share)'
     """
     Cs = np.sort(table["C"].unique())
     ls = np.sort(table["l"].unique())
@@ -163,7 +183,15 @@ def _edges(centres):
 def h_stability(scan, fits, *, title=None, claims=None) -> Figure:
     """R_g (of the bound part) and the mean nearest-neighbour distance against N, log-log, for the
     cells of `SwarmReport.h_stability`: every seed a dot, the medians joined, the fitted R_g ~ N^gamma
-    (with its 95 % interval in the legend), and the sqrt(N) of growth at fixed density (dotted)."""
+    (with its 95 % interval in the legend), and the sqrt(N) of growth at fixed density (dotted).
+
+    >>> import pandas as pd
+    >>> scan = pd.DataFrame({"cell": "a", "N": [10, 10, 40, 40], "Rg": [1.0, 1.2, 2.0, 2.4],
+    ...                      "nn": [0.5, 0.5, 0.4, 0.4], "C": 2.0, "l": 0.25, "C_l2": 0.125})
+    >>> fits = pd.DataFrame({"gamma": [0.5], "gamma_low": [0.1], "gamma_high": [0.9]}, index=["a"])
+    >>> print(h_stability(scan, fits).legends[0].get_texts()[0].get_text())
+    $C$ = 2, $\\ell$ = 0.25 ($C\\ell^2$ = 0.125): $\\gamma$ = 0.50 [0.10, 0.90]
+    """
     fig = Figure(figsize=(PAGE_WIDTH, 4.4), layout="constrained")
     body = titled(fig, title, claims, SOURCE, body_height=4.2)
     ax_r, ax_n = body.subplots(1, 2, sharex=True)
@@ -200,7 +228,16 @@ def h_stability(scan, fits, *, title=None, claims=None) -> Figure:
 def mill_scaling(scan, theory, *, title=None, claims=None) -> Figure:
     """Levine's mill against N (`SwarmReport.mill_scan`): M and P (median, and the range over seeds as
     bars), and the annulus' inner, mean and outer radius with the radii of a rigid ring mill of the
-    same N (`varp.swarm.model.ring_mill_radii`; none where no ring can turn at the cruising speed)."""
+    same N (`varp.swarm.model.ring_mill_radii`; none where no ring can turn at the cruising speed).
+
+    >>> import pandas as pd
+    >>> scan = pd.DataFrame({"N": [50, 50, 100, 100], "M": [0.9, 0.8, 0.95, 0.85], "P": [0.01, 0.02, 0.01, 0.0],
+    ...                      "regime": "mill", "R_inner": [1.0, 1.1, 1.5, 1.6], "R_mean": [1.5, 1.6, 2.0, 2.1],
+    ...                      "R_outer": [2.0, 2.1, 2.5, 2.6]})
+    >>> fig = mill_scaling(scan, pd.DataFrame({"N": [50, 100], "ring_radii": [[1.2], [1.8, 3.0]]}))
+    >>> fig.axes[1].get_legend_handles_labels()[1]
+    ['inner radius of the swarm (median)', 'mean radius of the swarm (median)', 'outer radius of the swarm (median)', 'rigid ring mill (theory)']
+    """
     fig = Figure(figsize=(PAGE_WIDTH, 3.8), layout="constrained")
     body = titled(fig, title, claims, SOURCE, body_height=3.8)
     ax_o, ax_r = body.subplots(1, 2, sharex=True)

@@ -35,7 +35,11 @@ LIMITS = ("dispersed_group", "collapse_nn_over_lr", "flock_P", "mill_M")
 
 
 def radius_of_gyration(x) -> np.ndarray:
-    """R_g = sqrt(mean_i |x_i - centre of mass|^2), for x of shape (..., N, 2): the swarm's size."""
+    """R_g = sqrt(mean_i |x_i - centre of mass|^2), for x of shape (..., N, 2): the swarm's size.
+
+    >>> round(float(radius_of_gyration([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]])), 6)
+    0.707107
+    """
     x = np.asarray(x, dtype=float)
     r = x - x.mean(axis=-2, keepdims=True)
     return np.sqrt((r ** 2).sum(axis=-1).mean(axis=-1))
@@ -62,20 +66,32 @@ def _group(d2, cutoff) -> np.ndarray:
 
 
 def nearest_neighbour_distance(x) -> float:
-    """Mean over particles of the distance to the nearest other particle, for one frame x (N, 2)."""
+    """Mean over particles of the distance to the nearest other particle, for one frame x (N, 2).
+
+    >>> round(nearest_neighbour_distance([[0.0, 0.0], [3.0, 0.0], [0.0, 4.0]]), 6)
+    3.333333
+    """
     return _nearest(_pair_distances(x))
 
 
 def largest_group(x, cutoff) -> np.ndarray:
     """Which particles belong to the largest group (a boolean mask), two particles being linked when
     closer than `cutoff` (groups are the connected components of that graph), for one frame x (N, 2);
-    of groups of equal size, the one holding the lowest-numbered particle."""
+    of groups of equal size, the one holding the lowest-numbered particle.
+
+    >>> largest_group([[0.0, 0.0], [1.0, 0.0], [5.0, 0.0]], cutoff=1.5).tolist()
+    [True, True, False]
+    """
     d2 = _pair_distances(x)
     return _group(d2, positive("cutoff", cutoff))
 
 
 def largest_group_fraction(x, cutoff) -> float:
-    """Fraction of the particles in the largest group (see `largest_group`), for one frame x (N, 2)."""
+    """Fraction of the particles in the largest group (see `largest_group`), for one frame x (N, 2).
+
+    >>> largest_group_fraction([[0.0, 0.0], [1.0, 0.0], [5.0, 0.0], [6.0, 0.0]], cutoff=1.5)
+    0.5
+    """
     return float(largest_group(x, cutoff).mean())
 
 
@@ -106,6 +122,13 @@ def summarise(run: SwarmRun, limits: dict, *, tail=0.1) -> dict:
     """Final-state metrics of a run: P and M averaged over the last `tail` of the frames (they
     fluctuate in a mill), and at the last frame R_g, the mean nearest-neighbour distance nn, nn / l_r,
     the largest group fraction (linked within 2 l_a, where the pull has fallen to e^-2) and the regime.
+
+    >>> from varp.swarm.model import LEVINE
+    >>> x = np.array([[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]])     # one frame, 4 particles
+    >>> run = SwarmRun(t=np.array([0.0]), x=x, v=np.ones_like(x), params=LEVINE)
+    >>> limits = dict(dispersed_group=0.5, collapse_nn_over_lr=0.1, flock_P=0.9, mill_M=0.5)
+    >>> {k: round(v, 6) if isinstance(v, float) else v for k, v in summarise(run, limits).items()}
+    {'P': 1.0, 'M': 0.0, 'Rg': 0.707107, 'nn': 1.0, 'nn_over_lr': 2.0, 'group': 1.0, 'regime': 'flock'}
     """
     return _summarise(run, limits, tail)[0]
 
@@ -131,7 +154,16 @@ def scan_summary(run: SwarmRun, limits: dict, *, tail=0.25) -> dict:
     """`summarise`, with the size measured on the bound part of the swarm: the largest group of the
     last frame (linked within 2 l_a), its R_g averaged over the last `tail` of the frames (a large
     flock breathes slowly) and its mean nearest-neighbour distance at the last frame. A straggler
-    that has left the swarm does not count in its size."""
+    that has left the swarm does not count in its size.
+
+    >>> from varp.swarm.model import LEVINE
+    >>> x = np.array([[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0], [20.0, 20.0]]])   # a straggler
+    >>> run = SwarmRun(t=np.array([0.0]), x=x, v=np.ones_like(x), params=LEVINE)
+    >>> limits = dict(dispersed_group=0.5, collapse_nn_over_lr=0.1, flock_P=0.9, mill_M=0.5)
+    >>> s = scan_summary(run, limits)
+    >>> s["group"], round(s["Rg"], 6), s["nn"], round(summarise(run, limits)["Rg"], 6)
+    (0.8, 0.707107, 1.0, 11.048982)
+    """
     out, d2, members = _summarise(run, limits, 0.1)
     k = max(1, round(positive("tail", tail) * len(run.t)))
     bound = members.sum() > 1
@@ -184,7 +216,14 @@ def scaling_metrics(table) -> dict:
     """The numbers the H-stability claims need from a size scan (one row per N and seed, with Rg, nn
     and group): gamma of R_g ~ N^gamma with its interval (`power_law`), the ratios of the medians
     over seeds of R_g and nn at the largest N to those at the smallest, the ratio a swarm at fixed
-    density would show (sqrt of the N ratio), and the smallest largest-group fraction."""
+    density would show (sqrt of the N ratio), and the smallest largest-group fraction.
+
+    >>> import pandas as pd
+    >>> scan = pd.DataFrame({"N": [10, 10, 40, 40], "Rg": [1.0, 1.2, 2.0, 2.4], "nn": [0.5, 0.5, 0.4, 0.4],
+    ...                      "group": [1.0, 1.0, 0.95, 1.0]})
+    >>> {k: round(v, 4) for k, v in scaling_metrics(scan).items()}
+    {'gamma': 0.5, 'gamma_low': 0.0999, 'gamma_high': 0.9001, 'Rg_ratio': 2.0, 'nn_ratio': 0.8, 'fixed_density_Rg_ratio': 2.0, 'group': 0.95}
+    """
     med = table.groupby("N")[["Rg", "nn"]].median()
     first, last = med.index.min(), med.index.max()
     return {
@@ -201,7 +240,14 @@ def diagram_metrics(table) -> dict:
     `h_stable`): how many of mill, flock and collapse are some cell's regime; the share of
     catastrophic (and of H-stable) cells that are bound (not dispersed); and how often the cells
     agree with the boundary C l^2 = 1: collapse exactly where catastrophic, bound exactly where
-    catastrophic."""
+    catastrophic.
+
+    >>> import pandas as pd
+    >>> cells = pd.DataFrame({"regime": ["collapse", "flock", "dispersed", "dispersed"],
+    ...                       "h_stable": [False, False, True, True]})
+    >>> diagram_metrics(cells)
+    {'named_regimes_seen': 2.0, 'catastrophic_bound_fraction': 1.0, 'h_stable_bound_fraction': 0.0, 'collapse_agreement': 0.75, 'bound_agreement': 1.0}
+    """
     regime = table["regime"]
     bound = regime != "dispersed"
     stable = table["h_stable"].astype(bool)
@@ -216,7 +262,11 @@ def diagram_metrics(table) -> dict:
 
 def ring_radii(x) -> dict:
     """Inner (10th percentile), mean and outer (90th percentile) distance of the particles from their
-    centre of mass, for one frame x (N, 2): the annulus of a mill."""
+    centre of mass, for one frame x (N, 2): the annulus of a mill.
+
+    >>> ring_radii([[2.0, 0.0], [0.0, 2.0], [-2.0, 0.0], [0.0, -2.0]])
+    {'R_inner': 2.0, 'R_mean': 2.0, 'R_outer': 2.0}
+    """
     x = check_positions("x", x)
     r = np.linalg.norm(x - x.mean(axis=0), axis=1)
     return dict(R_inner=float(np.percentile(r, 10)), R_mean=float(r.mean()), R_outer=float(np.percentile(r, 90)))

@@ -37,6 +37,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import pandas as pd
 from scipy import optimize
 
 from ..checks import (
@@ -50,8 +51,8 @@ from ..checks import (
     positive,
     positive_int,
 )
-from ..potentials import check_magnitudes, profile, profile_slope, slope_columns
-from .compiled import _cutoff_forces, _integrate, _potential_forces
+from ..potentials import check_magnitudes, profile, profile_slope, slope_columns, slopes
+from . import compiled
 
 #: The parameters of Levine et al. (2000) for the mill (C = 2, l = 0.25).
 LEVINE = dict(alpha=1.0, beta=0.5, Ca=0.5, la=2.0, Cr=1.0, lr=0.5)
@@ -115,6 +116,70 @@ class SwarmRun:
         """M(t) for every frame (see `angular_momentum`)."""
         return angular_momentum(self.x, self.v)
 
+    def table(self) -> pd.DataFrame:
+        """The run in varp's one run format: a row per frame and particle, columns ``step t agent x1 x2
+        v1 v2`` (as `varp.mvarp.fleet.simulate` in the plane). The arrays `x`, `v` stay the swarm's own
+        form, (frames, N, 2), which its order parameters and pair sums read at once.
+
+        >>> x0, v0 = random_initial_conditions(3, seed=0)
+        >>> t = simulate(x0, v0, steps=2, h=0.05, **LEVINE).table()
+        >>> list(t.columns), len(t)
+        (['step', 't', 'agent', 'x1', 'x2', 'v1', 'v2'], 9)
+        """
+        frames, n, _ = self.x.shape
+        every = int(self.params.get("record_every", 1))
+        out = pd.DataFrame({"step": np.repeat(np.arange(frames) * every, n), "t": np.repeat(self.t, n),
+                            "agent": np.tile(np.arange(n), frames)})
+        for c in range(2):
+            out[f"x{c + 1}"] = self.x[:, :, c].ravel()
+        for c in range(2):
+            out[f"v{c + 1}"] = self.v[:, :, c].ravel()
+        return out
+
+
+def reference_forces(x, k_a, l_a, k_r, l_r) -> np.ndarray:
+    """-grad_i V (eq 2) on every particle, in numpy like the equation: sum over j != i of
+    dV/dd(d_ij) (x_j - x_i)/d_ij, with the slope `varp.potentials.slopes`. The reference that the
+    compiled pair loops (`varp.swarm.compiled`) are pinned to (tests/test_swarm.py).
+
+    >>> reference_forces(np.array([[0.0, 0.0], [1.0, 0.0]]), *slope_terms(0.5, 2.0, 1.0, 0.5)).round(6).tolist()
+    [[-0.119038, 0.0], [0.119038, 0.0]]
+    """
+    diff = x[None, :, :] - x[:, None, :]                      # x_j - x_i
+    d = np.sqrt((diff * diff).sum(axis=-1))
+    safe = np.where(d > 0.0, d, 1.0)
+    g = np.where(d > 0.0, slopes(safe, k_a, l_a, k_r, l_r) / safe, 0.0)
+    return (g[..., None] * diff).sum(axis=1)
+
+
+def reference_simulate(x0, v0, steps, h, *, alpha, beta, Ca, la, Cr, lr, mass=1.0) -> SwarmRun:
+    """Eq 1 by the semi-implicit Euler step of `simulate`, in numpy: the reference implementation
+    that `simulate`'s compiled loop is pinned to (to rounding: the loop sums each pair once).
+
+        v_{n+1} = v_n + (h/m) [alpha f(v_n) - beta v_n - grad V(x_n)],    x_{n+1} = x_n + h v_{n+1}
+
+    >>> x0, v0 = random_initial_conditions(4, seed=2)
+    >>> a = reference_simulate(x0, v0, 20, 0.05, **LEVINE)
+    >>> b = simulate(x0, v0, 20, 0.05, **LEVINE)
+    >>> bool(np.allclose(a.x, b.x, rtol=0, atol=1e-12))
+    True
+    """
+    x = check_positions("x0", x0).copy()
+    v = check_positions("v0", v0, shape=x.shape).copy()
+    steps, h = positive_int("steps", steps), positive("h", h)
+    alpha, beta, mass = positive("alpha", alpha), positive("beta", beta), positive("mass", mass)
+    terms = slope_terms(Ca, la, Cr, lr)
+    xs, vs = [x.copy()], [v.copy()]
+    for _ in range(steps):
+        speed = np.sqrt((v * v).sum(axis=-1, keepdims=True))
+        f = np.where(speed > 0.0, v / np.where(speed > 0.0, speed, 1.0), 0.0)
+        v = v + h * (alpha * f - beta * v + reference_forces(x, *terms)) / mass
+        x = x + h * v
+        xs.append(x.copy())
+        vs.append(v.copy())
+    return SwarmRun(t=np.arange(steps + 1) * h, x=np.array(xs), v=np.array(vs),
+                    params=dict(alpha=alpha, beta=beta, Ca=Ca, la=la, Cr=Cr, lr=lr, mass=mass, h=h, record_every=1))
+
 
 def simulate(x0, v0, steps, h, *, alpha, beta, Ca, la, Cr, lr, mass=1.0, record_every=1,
              cutoff=None, p=1.0) -> SwarmRun:
@@ -152,7 +217,7 @@ def simulate(x0, v0, steps, h, *, alpha, beta, Ca, la, Cr, lr, mass=1.0, record_
         Keep every `record_every`-th step (and the initial state).
     cutoff : float or None
         None sums eq 2 over every pair; a distance r_c > 0 only over the pairs closer than r_c, found
-        with a cell list (`varp.swarm.compiled._cutoff_forces`). At r_c = k max(l_a, l_r) each left-out
+        with a cell list (`varp.swarm.compiled.cutoff_forces`). At r_c = k max(l_a, l_r) each left-out
         term is below e^-k of its value at contact: k = 8 leaves out less than 3.4e-4 of it.
     p : float
         The profile's exponent (`varp.potentials`): 1 the paper's exponential of eq 2, 2 a Gaussian of
@@ -188,7 +253,7 @@ def simulate(x0, v0, steps, h, *, alpha, beta, Ca, la, Cr, lr, mass=1.0, record_
                  f"the recorded frames of {x.shape[0]} positions and velocities")
     xs = np.empty((frames,) + x.shape)
     vs = np.empty((frames,) + x.shape)
-    failed = _integrate(x, v, steps, h, alpha, beta, mass, k_a, l_a, k_r, l_r, record_every, xs, vs, cutoff, p)
+    failed = compiled.integrate(x, v, steps, h, alpha, beta, mass, k_a, l_a, k_r, l_r, record_every, xs, vs, cutoff, p)
     if failed >= 0:
         bad = int(np.flatnonzero(~np.all(np.isfinite(np.hstack([x, v])), axis=1))[0])
         raise non_finite_state(MODEL, int(failed), {"particle": bad, "x": tuple(x[bad]), "v": tuple(v[bad])})
@@ -209,10 +274,10 @@ def potential_forces(x, *, Ca, la, Cr, lr, cutoff=None) -> np.ndarray:
     x = check_positions("x", x)
     force = np.empty_like(x)
     if cutoff is None:
-        _potential_forces(x, *slope_terms(Ca, la, Cr, lr), force)
+        compiled.potential_forces(x, *slope_terms(Ca, la, Cr, lr), force)
     else:
         buckets = max(3, math.ceil(math.sqrt(len(x))))
-        _cutoff_forces(x, *slope_terms(Ca, la, Cr, lr), positive("cutoff", cutoff), force,
+        compiled.cutoff_forces(x, *slope_terms(Ca, la, Cr, lr), positive("cutoff", cutoff), force,
                        np.empty((buckets, buckets), dtype=np.int64), np.empty(len(x), dtype=np.int64))
     return force
 

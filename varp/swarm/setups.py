@@ -45,6 +45,10 @@ def load_experiments(path=None) -> dict:
     N, C and l become lists when a cell holds several space-separated values, numbers otherwise.
     Raises ValueError naming the file, row and column of a missing or malformed value, and checks that
     every parameter column is named in exactly one of `stated` and `chosen`.
+
+    >>> rows = load_experiments()
+    >>> rows["mill_scaling"]["N"], rows["mill"]["N"], rows["phase_diagram"]["C"], rows["mill"]["start"]
+    ([50, 100, 200], 200, [0.1, 1000.0], 'box')
     """
     path = DATA / "swarm_experiments.csv" if path is None else path
     rows = read_table(path, SWARM_SCHEMA)
@@ -75,6 +79,15 @@ def experiment_job(exp: dict, *, N=None, C=None, l=None, seed=None) -> dict:
     lattice at `box` x d*, d* the distance where the pair force vanishes (`pair_minimum`), velocities
     the drift plus a normal part of spread `speed` (`lattice_initial_conditions`), so the density of
     the start does not grow with N. `cutoff` > 0 leaves out the pairs beyond cutoff x l_a.
+
+    >>> rows = load_experiments()
+    >>> job = experiment_job(rows["hstab_C32"], N=50, seed=2)
+    >>> job["x0"].shape, job["v0"].shape, job["cutoff"], job["steps"]
+    ((50, 2), (50, 2), 16.0, 400)
+    >>> experiment_job(rows["mill_scaling"])
+    Traceback (most recent call last):
+    ...
+    ValueError: experiment 'mill_scaling': N = [50, 100, 200] holds several values; pass one
     """
     N = exp["N"] if N is None else N
     C = exp["C"] if C is None else C
@@ -106,13 +119,21 @@ def experiment_job(exp: dict, *, N=None, C=None, l=None, seed=None) -> dict:
 
 
 def seeds_of(exp: dict) -> list:
-    """The seeds a row runs: seed, seed + 1, ..., `seeds` of them."""
+    """The seeds a row runs: seed, seed + 1, ..., `seeds` of them.
+
+    >>> seeds_of({"seed": 1, "seeds": 3}), seeds_of({"seed": 7, "seeds": 1})
+    ([1, 2, 3], [7])
+    """
     return [seed_value(exp["seed"]) + k for k in range(positive_int("seeds", exp["seeds"]))]
 
 
 def regime_limits() -> dict:
     """The limits of the regime classes (dispersed_group, collapse_nn_over_lr, flock_P, mill_M): the
     thresholds of the kinds bound, collapse, flock and mill of data/claim_kinds.csv, fixed before
-    the runs that use them."""
+    the runs that use them.
+
+    >>> regime_limits()
+    {'dispersed_group': 0.5, 'collapse_nn_over_lr': 0.1, 'flock_P': 0.9, 'mill_M': 0.5}
+    """
     kinds = claims.read_kinds()
     return {limit: float(claims.kind_of(kinds, kind, "swarm")["threshold"]) for limit, kind in REGIME_KINDS.items()}

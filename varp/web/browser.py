@@ -51,7 +51,14 @@ class _QuietHandler(SimpleHTTPRequestHandler):
 
 @contextmanager
 def serve(root):
-    """Serve `root` over HTTP on a free port of 127.0.0.1 in a thread; yields the base URL."""
+    """Serve `root` over HTTP on a free port of 127.0.0.1 in a thread; yields the base URL.
+
+    >>> with serve("no/such/site") as url:
+    ...     pass
+    Traceback (most recent call last):
+    ...
+    ValueError: no/such/site: no built site here (no index.html); run `make html` first
+    """
     root = Path(root)
     if not (root / "index.html").is_file():
         raise ValueError(f"{root}: no built site here (no index.html); run `make html` first")
@@ -68,7 +75,14 @@ def serve(root):
 
 @contextmanager
 def chromium(executable=CHROMIUM, width: int = 1400, height: int = 900):
-    """Debian's Chromium, headless, under Playwright; yields a browser context of the given viewport."""
+    """Debian's Chromium, headless, under Playwright; yields a browser context of the given viewport.
+
+    >>> with chromium("/no/such/chromium") as context:
+    ...     pass
+    Traceback (most recent call last):
+    ...
+    ValueError: /no/such/chromium: no Chromium there; install Debian's package: apt-get install -y chromium
+    """
     executable = Path(executable)
     if not executable.is_file():
         raise ValueError(f"{executable}: no Chromium there; install Debian's package: apt-get install -y chromium")
@@ -109,6 +123,15 @@ def open_page(context, url: str, base: str | None = None):
 
 
 def html_pages(root) -> list[str]:
-    """Every .html file under `root`, relative to it, sorted ('index.html', 'notebooks/01_...html', ...)."""
+    """Every .html file under `root`, relative to it, sorted ('index.html', 'notebooks/01_...html', ...).
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     Path(tmp, "notebooks", "_static").mkdir(parents=True)
+    ...     for name in ("index.html", "notebooks/01_swarm.html", "notebooks/_static/x.html", "notebooks/a.txt"):
+    ...         _ = Path(tmp, name).write_text("<p>VARP</p>")
+    ...     html_pages(tmp)
+    ['index.html', 'notebooks/01_swarm.html']
+    """
     root = Path(root)
     return sorted(str(p.relative_to(root)) for p in root.rglob("*.html") if "_static" not in p.parts)
