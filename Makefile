@@ -79,9 +79,15 @@ $(STAMP): environment.txt
 # Each notebook depends on the shared core (varp/*.py) and on every module of the parts it uses, so
 # these lists follow the package's folders and cannot drift from the imports.
 CORE_SRC := $(wildcard varp/*.py) varp/report.mplstyle data/metric_settings.csv data/claim_kinds.csv data/claim_readings.csv
+# Every figure is declared once, in data/figures.csv (the manifest): its notebook, its batch, the tables
+# behind it. $(call manifest_ids,BATCH) names a batch's figures in the manifest's order, and
+# $(call manifest_pngs,BATCH) their PNG files.
+MANIFEST := data/figures.csv
+manifest_ids = $(shell awk -F, '!/^\#/ && $$1 != "figure" && $$3 == "$(1)" {print $$1}' $(MANIFEST))
+manifest_pngs = $(addprefix figures/,$(addsuffix .png,$(call manifest_ids,$(1))))
 KELLY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py) varp/studies/placement.py data/kelly_claims.csv
 KELLY_NB := notebooks/03_kelly_experiments.ipynb
-KELLY_IDS := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {print $$1}' data/kelly_experiments.csv)
+KELLY_IDS := $(call manifest_ids,kelly)
 # Each of the paper's figures (Figs 2-14 here, 15-20 below) is a PNG and a vector PDF for print:
 # $(call paper_figs,IDS) names both files of each id.
 paper_figs = $(1:%=figures/%.png) $(1:%=figures/%.pdf)
@@ -91,14 +97,12 @@ KELLY_FIGS := $(call paper_figs,$(KELLY_IDS))
 # the committed notebook runs CI-sized scans and a 12 x 12 diagram, `make figures` the full size.
 SWARM_SRC := $(CORE_SRC) $(wildcard varp/swarm/*.py) varp/studies/adaptive.py varp/studies/swarm_scans.py data/swarm_claims.csv
 SWARM_NB := notebooks/01_levine_swarm.ipynb
-SWARM_FIGS := $(addprefix figures/swarm_,mill_snapshots.png mill_order_parameters.png \
-  regimes_mill_snapshots.png regimes_flock_snapshots.png regimes_collapse_snapshots.png \
-  regimes_order_parameters.png mill_vs_N.png phase_diagram_C_l.png h_stability_vs_N.png)
+SWARM_FIGS := $(call manifest_pngs,swarm)
 
 SPHERE_SRC := $(CORE_SRC) $(wildcard varp/manifolds/*.py varp/mvarp/*.py) data/sphere_claims.csv
 SPHERE_NB := notebooks/04_sphere_mvarp.ipynb
-SPHERE_PANELS := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {print $$1}' data/sphere_experiments.csv)
-SPHERE_IDS := $(sort $(shell echo $(SPHERE_PANELS) | tr ' ' '\n' | sed 's/\([0-9]\)[a-z]$$/\1/'))
+SPHERE_IDS := $(call manifest_ids,sphere)
+SPHERE_PANELS := $(shell awk -F, '!/^\#/ && $$1 != "figure" && $$3 == "sphere" {print $$5}' $(MANIFEST))
 SPHERE_FIGS := $(call paper_figs,$(SPHERE_IDS))
 
 # Notebook 05 (integrators) and 06 (maps) each make their figures in one run.
@@ -106,14 +110,14 @@ STUDY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mva
              data/kelly_experiments.csv data/sphere_experiments.csv
 NUMERICS_SRC := $(STUDY_SRC) data/kelly_claims.csv data/sphere_claims.csv
 NUMERICS_NB := notebooks/05_numerical_study.ipynb
-NUMERICS_FIGS := figures/numerics_convergence.png figures/numerics_loop_radius.png
+NUMERICS_FIGS := $(call manifest_pngs,numerics)
 MAPS_SRC := $(STUDY_SRC) data/maps.csv data/corridor_claims.csv
 MAPS_NB := notebooks/06_maps.ipynb
-MAPS_FIGS := $(addprefix figures/maps_,basin_fig08.png basin_fig09.png basin_fig08_corridor.png sphere_alpha_Ca.png)
+MAPS_FIGS := $(call manifest_pngs,maps)
 # Notebook 07 (the support study) also writes its three tables into data/.
 SUPPORT_SRC := $(NUMERICS_SRC) data/unstated_priors.csv $(wildcard varp/fleets/*.py)   # support.py imports the fleets
 SUPPORT_NB := notebooks/07_unstated_parameters.ipynb
-SUPPORT_FIGS := $(addprefix figures/support_,unstated_kelly.png unstated_sphere.png drivers.png perturbed_kelly.png perturbed_sphere.png)
+SUPPORT_FIGS := $(call manifest_pngs,support)
 SUPPORT_DATA := data/claim_support.csv data/claim_drivers.csv data/claim_robustness.csv
 SUPPORT_PARAMS := -p draws 200 -p robustness_draws 50 -p profile_study False -p write_dir ../build/staging/support
 
@@ -121,15 +125,14 @@ SUPPORT_PARAMS := -p draws 200 -p robustness_draws 50 -p profile_study False -p 
 FLEET_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp/*.py varp/fleets/*.py) \
              varp/studies/support.py data/unstated_priors.csv $(wildcard data/fleet_*.csv data/sphere_fleet_*.csv)
 FLEET_NB := notebooks/08_cooperative_varp.ipynb
-FLEET_FIGS := $(addprefix figures/,fleet_orbit.png fleet_swap.png fleet_swap_off.png fleet_barrier.png \
-              fleet_mill.png fleet_arena.png sphere_fleet.png)
+FLEET_FIGS := $(call manifest_pngs,fleets)
 
 # Notebook 09 (SO(3) and the energy analysis) makes its one figure in one run.
 LIE_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp/*.py varp/attitude/*.py) \
            varp/studies/energy.py data/sphere_experiments.csv data/kelly_experiments.csv \
            $(wildcard data/attitude_*.csv data/energy_*.csv)
 LIE_NB := notebooks/09_lie_groups_and_energy.ipynb
-LIE_FIGS := figures/attitude_slews.png
+LIE_FIGS := $(call manifest_pngs,lie)
 
 # Longest first, so that `make -j2` keeps both cores busy to the end (benchmarks/build.py measures
 # each batch; docs/developers.md, "How make figures works": support 140 s, swarm 105, maps 45, fleets 38,
@@ -224,7 +227,7 @@ define run_batch
 	echo "<== $(1): $$(wc -w <<< "$$stale") figures in $(call seconds_since,$$start) s"
 endef
 
-KELLY_BATCH_1 := $(shell awk -F, 'NR > 1 && !/^\#/ && NF > 1 {if (n++ % 2 == 0) print $$1}' data/kelly_experiments.csv)
+KELLY_BATCH_1 := $(shell awk -F, '!/^\#/ && $$1 != "figure" && $$3 == "kelly" {if (n++ % 2 == 0) print $$1}' $(MANIFEST))
 KELLY_BATCH_2 := $(filter-out $(KELLY_BATCH_1),$(KELLY_IDS))
 $(call paper_figs,$(KELLY_BATCH_1)) &: PARAMS = build/params/kelly/%.json
 $(call paper_figs,$(KELLY_BATCH_1)) &: $(KELLY_BATCH_1:%=build/params/kelly/%.json) $(KELLY_NB) $(KELLY_SRC) | $(RUNNER)

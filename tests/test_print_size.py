@@ -16,11 +16,12 @@ from PIL import Image
 
 from varp.claims import CLAIM_TABLES, read_claims
 from varp.figures import PAGE_HEIGHT, PAGE_WIDTH, SMALLEST_FONT, print_check
-from varp.mvarp.setups import figure_of
+from varp.manifest import read_manifest
 from varp.paths import DATA, FIGURES
 
 PNGS = sorted(FIGURES.glob("*.png"))
 PDFS = sorted(FIGURES.glob("*.pdf"))
+MANIFEST = read_manifest()
 FONT = re.compile(r"smallest font ([0-9.]+) pt")
 
 
@@ -76,19 +77,22 @@ def test_every_pdf_has_the_pngs_layout_and_no_text_under_7_pt(path):
 
 
 def _verdicts_of(figure: str) -> list:
-    """'experiment: verdict: claim' for every claim about `figure` (its panels, for S^2) in the claims
-    tables of its model, with the verdict each table records (and its notebook holds the run to): the
-    Kelly robot's corridor claims too; not notebook 05's claims on the scheme or notebook 07's on the
-    profile, which name a figure but judge other runs."""
+    """'experiment: verdict: claim' for every claim about `figure` (its rows, the panels on S^2) in the
+    claims tables the manifest (data/figures.csv) gives it, with the verdict each table records (and
+    its notebook holds the run to): the Kelly robot's corridor claims too; not notebook 05's claims on
+    the scheme or notebook 07's on the profile, which name a figure but judge other runs."""
+    row = MANIFEST[figure]
+    mine = set(row["rows"]) | {figure}
     out = []
-    for name, (model, _) in CLAIM_TABLES.items():
-        if model in ("kelly", "sphere"):
-            out += [f"{c['experiment']}: {c['expected']}: {c['claim']}"
-                    for c in read_claims(DATA / f"{name}_claims.csv", model) if figure_of(c["experiment"]) == figure]
+    for table in row["claims_tables"]:
+        model = CLAIM_TABLES[table.removesuffix("_claims.csv")][0]
+        out += [f"{c['experiment']}: {c['expected']}: {c['claim']}"
+                for c in read_claims(DATA / table, model) if c["experiment"] in mine]
     return out
 
 
-@pytest.mark.parametrize("path", PDFS, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", [FIGURES / f"{f}.pdf" for f, r in MANIFEST.items() if "pdf" in r["formats"]],
+                         ids=lambda p: p.name)
 def test_every_paper_figure_carries_its_claims_verdicts(path):
     lines = pdf_info(path).get("Subject", "").splitlines()
     assert sorted(lines) == sorted(_verdicts_of(path.stem))

@@ -36,6 +36,7 @@ and, shared by all of them:
     claims.py      the paper's claims as computed verdicts, and the report base class
     reports.py     what the notebooks share of their reports: claims tables, support, summaries
     results.py     the README's results section, judged on fresh runs (`python -m varp.results`)
+    manifest.py    data/figures.csv, the one place a figure is declared (read by make, web, tests)
     tables.py      data/ tables with their provenance columns, and overrides
     batch.py       where runs go: chunks, the process pool, threads, Dask, progress bars
     io.py          atomic output of figures and tables

@@ -24,6 +24,7 @@ from pathlib import Path
 from docutils.nodes import make_id
 
 from ..claims import CLAIM_TABLES, outward, read_claims, read_kinds
+from ..manifest import paper_figures
 from ..paths import DATA, FIGURES, ROOT
 from ..tables import read_rows
 
@@ -32,8 +33,6 @@ REFERENCE = ("L. Bigelli, F. Polenta, S. Fiori, *Virtual Attractive-Repulsive Po
              "A Review and an Extension to Riemannian Manifolds*, Symmetry **14**(2), 257 (2022)")
 DOI = "10.3390/sym14020257"
 PAPER_FIGURES = tuple(f"fig{n:02d}" for n in range(2, 21))
-#: The tables whose rows make the paper's figures, and the notebook that runs them.
-EXPERIMENT_TABLES = {"kelly_experiments": "03_kelly_experiments", "sphere_experiments": "04_sphere_mvarp"}
 VERDICT_ORDER = ("holds", "fails", "inconclusive", "holds by construction", "fails by construction")
 
 
@@ -174,18 +173,16 @@ def gallery_entries(data=DATA, figures=FIGURES, notebooks=NOTEBOOKS) -> list[dic
     """
     data, figures, notebooks = Path(data), Path(figures), Path(notebooks)
     caption, records = captions(data), claims_records(data)
-    tables = {name: [r[next(iter(r))] for r in read_rows(data / f"{name}.csv")] for name in EXPERIMENT_TABLES}
+    declared = paper_figures(data / "figures.csv")        # the manifest: notebook, table and rows
+    if tuple(declared) != PAPER_FIGURES:
+        raise ValueError(f"{data / 'figures.csv'}: the paper's figures must be {PAPER_FIGURES}, got {tuple(declared)}")
     out = []
-    for fig in PAPER_FIGURES:
+    for fig, row in declared.items():
         png = figures / f"{fig}.png"
         if not png.is_file():
             raise ValueError(f"{png}: the figure is missing (make figures makes it)")
-        found = [(name, [i for i in ids if own_experiment(fig, i)]) for name, ids in tables.items()]
-        found = [(name, rows) for name, rows in found if rows]
-        if len(found) != 1:
-            raise ValueError(f"{fig}: expected its rows in exactly one of {sorted(tables)}, found {found}")
-        table, rows = found[0]
-        notebook = EXPERIMENT_TABLES[table]
+        table, rows = row["experiment_tables"][0].removesuffix(".csv"), list(row["rows"])
+        notebook = row["notebook"].removesuffix(".ipynb")
         section, anchor = figure_section(notebooks / f"{notebook}.ipynb", int(fig[3:]))
         claims = [r for r in records if r["table"] == table.removesuffix("_experiments")]
         own = [r for r in claims if own_experiment(fig, r["experiment"])]
