@@ -85,7 +85,9 @@ CORE_SRC := $(wildcard varp/*.py) varp/report.mplstyle data/metric_settings.csv 
 MANIFEST := data/figures.csv
 manifest_ids = $(shell awk -F, '!/^\#/ && $$1 != "figure" && $$3 == "$(1)" {print $$1}' $(MANIFEST))
 manifest_pngs = $(addprefix figures/,$(addsuffix .png,$(call manifest_ids,$(1))))
-KELLY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py) varp/studies/placement.py data/kelly_claims.csv
+# Notebook 03 also runs the explorers (which import the S^2 parts) and the placement study.
+KELLY_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/explorers/*.py varp/manifolds/*.py varp/mvarp/*.py) \
+             varp/studies/placement.py data/kelly_claims.csv
 KELLY_NB := notebooks/03_kelly_experiments.ipynb
 KELLY_IDS := $(call manifest_ids,kelly)
 # Each of the paper's figures (Figs 2-14 here, 15-20 below) is a PNG and a vector PDF for print:
@@ -99,7 +101,8 @@ SWARM_SRC := $(CORE_SRC) $(wildcard varp/swarm/*.py) varp/studies/adaptive.py va
 SWARM_NB := notebooks/01_levine_swarm.ipynb
 SWARM_FIGS := $(call manifest_pngs,swarm)
 
-SPHERE_SRC := $(CORE_SRC) $(wildcard varp/manifolds/*.py varp/mvarp/*.py) data/sphere_claims.csv
+SPHERE_SRC := $(CORE_SRC) $(wildcard varp/manifolds/*.py varp/mvarp/*.py varp/explorers/*.py varp/kelly/*.py) \
+              data/sphere_claims.csv
 SPHERE_NB := notebooks/04_sphere_mvarp.ipynb
 SPHERE_IDS := $(call manifest_ids,sphere)
 SPHERE_PANELS := $(shell awk -F, '!/^\#/ && $$1 != "figure" && $$3 == "sphere" {print $$5}' $(MANIFEST))
@@ -115,14 +118,14 @@ MAPS_SRC := $(STUDY_SRC) data/maps.csv data/corridor_claims.csv
 MAPS_NB := notebooks/06_maps.ipynb
 MAPS_FIGS := $(call manifest_pngs,maps)
 # Notebook 07 (the support study) also writes its three tables into data/.
-SUPPORT_SRC := $(NUMERICS_SRC) data/unstated_priors.csv $(wildcard varp/fleets/*.py)   # support.py imports the fleets
+SUPPORT_SRC := $(NUMERICS_SRC) data/unstated_priors.csv $(wildcard varp/fleets/*.py varp/swarm/*.py)   # support.py imports the fleets
 SUPPORT_NB := notebooks/07_unstated_parameters.ipynb
 SUPPORT_FIGS := $(call manifest_pngs,support)
 SUPPORT_DATA := data/claim_support.csv data/claim_drivers.csv data/claim_robustness.csv
 SUPPORT_PARAMS := -p draws 200 -p robustness_draws 50 -p profile_study False -p write_dir ../build/staging/support
 
 # Notebook 08 (fleets) makes its figures in one run; `make figures` re-judges 30 formations per fleet.
-FLEET_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp/*.py varp/fleets/*.py) \
+FLEET_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp/*.py varp/fleets/*.py varp/swarm/*.py) \
              varp/studies/support.py data/unstated_priors.csv $(wildcard data/fleet_*.csv data/sphere_fleet_*.csv)
 FLEET_NB := notebooks/08_cooperative_varp.ipynb
 FLEET_FIGS := $(call manifest_pngs,fleets)
@@ -194,7 +197,7 @@ $(COMPILED): $(shell find varp -name '*.py') | $(STAMP)
 # What every notebook run of make figures needs first (order-only: none of them makes a figure stale).
 RUNNER := $(STAMP) $(COMPILED) $(BATCH_CONFIG)
 
-build/params/kelly/.split: data/kelly_experiments.csv $(CORE_SRC) varp/kelly/setups.py | $(STAMP)
+build/params/kelly/.split: data/kelly_experiments.csv $(MANIFEST) $(CORE_SRC) varp/kelly/setups.py | $(STAMP)
 	$(PY) -m varp split $< $(@D)
 	@touch $@
 $(KELLY_IDS:%=build/params/kelly/%.json): build/params/kelly/.split ;
@@ -237,7 +240,7 @@ $(call paper_figs,$(KELLY_BATCH_2)) &: $(KELLY_BATCH_2:%=build/params/kelly/%.js
 	$(call run_batch,kelly_2,$(KELLY_NB),$(KELLY_BATCH_2),$(KELLY_SRC))
 
 # The sphere table has one row per panel (fig15a ... fig15d); a figure depends on its panels' rows.
-build/params/sphere/.split: data/sphere_experiments.csv $(CORE_SRC) varp/mvarp/setups.py | $(STAMP)
+build/params/sphere/.split: data/sphere_experiments.csv $(MANIFEST) $(CORE_SRC) varp/mvarp/setups.py | $(STAMP)
 	$(PY) -m varp split $< $(@D)
 	@touch $@
 $(SPHERE_PANELS:%=build/params/sphere/%.json): build/params/sphere/.split ;
@@ -245,7 +248,7 @@ $(SPHERE_PANELS:%=build/params/sphere/%.json): build/params/sphere/.split ;
 # A figure's rows are its panels' (fig15a ... fig15d), or its own (fig16).
 SPHERE_BATCH_1 := $(wordlist 1,3,$(SPHERE_IDS))
 SPHERE_BATCH_2 := $(filter-out $(SPHERE_BATCH_1),$(SPHERE_IDS))
-sphere_rows_of = $(filter build/params/sphere/$(1)%,$(SPHERE_PANELS:%=build/params/sphere/%.json))
+sphere_rows_of = $(addprefix build/params/sphere/,$(addsuffix .json,$(shell awk -F, '!/^\#/ && $$1 == "$(1)" {print $$5}' $(MANIFEST))))
 $(call paper_figs,$(SPHERE_BATCH_1)) &: PARAMS = build/params/sphere/%[a-z].json build/params/sphere/%.json
 $(call paper_figs,$(SPHERE_BATCH_1)) &: $(foreach f,$(SPHERE_BATCH_1),$(call sphere_rows_of,$(f))) $(SPHERE_NB) \
                                      $(SPHERE_SRC) | $(RUNNER)

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import ast
-import re
 import shutil
 import subprocess
 import sys
@@ -35,6 +34,19 @@ def functions(path: Path):
             yield node.name, node.end_lineno - node.lineno + 1
 
 
+def docstring_lines(path: Path) -> int:
+    """How many lines of a module are docstrings (of the module, its classes and functions)."""
+    tree = ast.parse(path.read_text())
+    n = 0
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and node.body:
+            first = node.body[0]
+            if isinstance(first, ast.Expr) and isinstance(getattr(first, "value", None), ast.Constant) \
+                    and isinstance(first.value.value, str):
+                n += first.end_lineno - first.lineno + 1
+    return n
+
+
 def house(package: Path, label: str) -> None:
     modules = sorted(package.rglob("*.py"))
     lines = {p: len(p.read_text().splitlines()) for p in modules}
@@ -45,7 +57,9 @@ def house(package: Path, label: str) -> None:
              and '"""' not in line]
     private = [(p.relative_to(package.parent), f) for p in modules for f in private_imports(p)]
     print(f"## {label}")
-    print(f"modules: {len(modules)} in {len({p.parent for p in modules})} folders; lines: {sum(lines.values())}; "
+    docs = sum(docstring_lines(p) for p in modules)
+    print(f"modules: {len(modules)} in {len({p.parent for p in modules})} folders; lines: {sum(lines.values())} "
+          f"({sum(lines.values()) - docs} outside docstrings); "
           f"largest module: {max(lines.values())} lines ({max(lines, key=lines.get).relative_to(package.parent)})")
     print(f"public definitions: {len(defs)}, with a >>> example: {sum(h for *_, h in defs)} "
           f"({100 * sum(h for *_, h in defs) / len(defs):.0f} %)")

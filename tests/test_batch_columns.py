@@ -160,7 +160,7 @@ def test_a_sphere_batch_row_is_the_run_of_its_own_values(column):
         q = setup.target.position
         last = run.iloc[-1][XV].to_numpy(float)
         finals.append(last)
-        # the model sums over the sources in another order: equal to rounding (tests/test_compiled.py)
+        # the compiled loop is the model to rounding (tests/test_compiled.py)
         np.testing.assert_allclose(row[XV].to_numpy(float), last, rtol=0, atol=1e-10, err_msg=f"{column}={value}")
         d = sm.distance_to(run, q)
         assert row["last_step"] == setup.steps and row["outcome"] in ("reached", "timed_out")

@@ -14,6 +14,7 @@ import matplotlib.figure
 import nbformat
 import pytest
 
+from varp.numba_cache import cache_dir
 from varp.saving import save_figure
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -65,8 +66,9 @@ def test_every_paper_figure_has_its_vector_copy():
 def project_copy(tmp_path):
     """A copy of the project (sharing its .venv) where `make figures` may be broken at will.
 
-    Files keep their times (copy2), numba's caches (varp/**/__pycache__) come along, so the copy
-    loads the compiled loops instead of compiling them again, and the venv's stamp stays valid. The
+    Files keep their times (copy2), numba's cache for this tree's loops (build/numba/<key>,
+    `varp.numba_cache`) comes along, so the copy loads the compiled loops instead of compiling them
+    again, and the venv's stamp stays valid. The
     figures are then dated after everything, so that a test's own change makes stale exactly the
     figures it means to (a batch reruns only its stale figures)."""
     dst = tmp_path / "project"
@@ -76,6 +78,9 @@ def project_copy(tmp_path):
     for name in ("varp", "data", "notebooks", "figures"):
         shutil.copytree(ROOT / name, dst / name, copy_function=shutil.copy2)
     (dst / ".venv").symlink_to(ROOT / ".venv")
+    cache = cache_dir(ROOT)
+    if cache.is_dir():
+        shutil.copytree(cache, cache_dir(dst), copy_function=shutil.copy2)
     env = dict(os.environ, PYTHONPATH=str(dst))  # the copy's varp, not the original's
     subprocess.run(["make", "--no-print-directory", "build/params/kelly/.split", "build/params/sphere/.split"],
                    cwd=dst, env=env, check=True, capture_output=True)

@@ -2,7 +2,8 @@
 
 `varp.kelly.compiled` compiles the model's thrust law and plant and restates eq 7 and the steps, so a
 compiled run must be `varp.kelly.model.simulate` bit for bit. `varp.mvarp.compiled` and
-`varp.manifolds.compiled` restate eqs 42, 52, 53 in scalar form, summing in another order, so they
+`varp.manifolds.compiled` restate eqs 42, 52, 53 in scalar form (the same operations in the same order,
+with numba's elementary functions instead of numpy's), so they
 must agree with `varp.mvarp.model` and `Sphere(2)` to rounding.
 """
 

@@ -212,35 +212,47 @@ def assert_same_table(a, b):
 
 
 def agent_by_agent(M, sources, x0, v0, alpha, mu, steps, h, pair):
-    """The fleet written out agent by agent through the one-state faces: each agent's u from the
-    model's ControlField at its own state plus its row of the pair sum, then eq 52 (euler_step)."""
+    """The fleet written out agent by agent through the one-state faces, from the equations: each
+    agent's u is the model's ControlField at its own state plus, for every other agent j, the pair
+    profile's slope (eq 40) times log_{x_i}(x_j)/d_ij (eq 42), all from the states of step k; then
+    eq 52 (euler_step)."""
+    from varp.potentials import profile_slope
     field = model.ControlField(M, sources, alpha)
     X, V = [np.array(x) for x in x0], [np.array(v) for v in v0]
     rows = [[X[i], V[i]] for i in range(len(X))]
     for _ in range(steps):
-        P = fleet.pair_force(M, np.array(X), *pair)
-        new = [model.euler_step(M, X[i], V[i], field(X[i], V[i]) + P[i], h, 1.0 - h * mu) for i in range(len(X))]
+        new = []
+        for i in range(len(X)):
+            u = field(X[i], V[i])
+            for j in range(len(X)):
+                if j != i:
+                    log = M.log(X[i], X[j])
+                    d = float(M.norm(X[i], log))
+                    u = u + float(profile_slope(d, *pair)) * log / d
+            new.append(model.euler_step(M, X[i], V[i], u, h, 1.0 - h * mu))
         X, V = [a for a, _ in new], [b for _, b in new]
         rows += [[X[i], V[i]] for i in range(len(X))]
     return np.array([np.concatenate(r) for r in rows])
 
 
 @pytest.mark.parametrize("pair", [(0.0, 1.0, 1.0, 0.1), (0.5, 0.3, 2.0, 0.1)])
-def test_the_fleet_is_its_agents_one_by_one_bit_for_bit(pair):
+def test_the_fleet_is_its_agents_one_by_one(pair):
     run = fleet.simulate(S2, SOURCES, STARTS, VELS, alpha=1.0, mu=4.0, steps=120, h=0.01,
                          Ca_pair=pair[0], la_pair=pair[1], Cr_pair=pair[2], lr_pair=pair[3])
     by_hand = agent_by_agent(S2, SOURCES, STARTS, VELS, 1.0, 4.0, 120, 0.01, pair)
-    np.testing.assert_array_equal(run[state_columns(3)].to_numpy(), by_hand)
+    np.testing.assert_allclose(run[state_columns(3)].to_numpy(), by_hand, rtol=0, atol=1e-12)
 
 
-def test_the_table_fleet_and_drawn_formations_run_and_stay_on_the_sphere():
+def test_the_table_fleet_and_drawn_formations_are_their_agents_one_by_one():
     row = sphere_fleet_rows()["sphere_fleet"]
     priors = read_priors("sphere_fleet")
     for seed in (None, 0, 7):
-        over = {"steps": 400} if seed is None else {**spacing_overrides(row, draw_values(priors, seed)), "steps": 400}
-        run = sphere_fleet_setup("sphere_fleet", over).simulate()
-        X = run[["x1", "x2", "x3"]].to_numpy()
-        assert np.abs(np.linalg.norm(X, axis=1) - 1.0).max() < 1e-12
+        over = {"steps": 60} if seed is None else {**spacing_overrides(row, draw_values(priors, seed)), "steps": 60}
+        setup = sphere_fleet_setup("sphere_fleet", over)
+        r = setup.row
+        by_hand = agent_by_agent(S2, [setup.target], setup.x0, setup.v0, r["alpha"], r["mu"], 60, r["h"],
+                                 (r["Ca_pair"], r["la_pair"], r["Cr_pair"], r["lr_pair"]))
+        np.testing.assert_allclose(setup.simulate()[state_columns(3)].to_numpy(), by_hand, rtol=0, atol=1e-12)
 
 
 def test_a_fleet_refuses_a_start_antipodal_to_a_source_before_any_step():
@@ -249,3 +261,23 @@ def test_a_fleet_refuses_a_start_antipodal_to_a_source_before_any_step():
     kw = dict(alpha=1.0, mu=4.0, steps=5, h=0.01, Cr_pair=1.0, lr_pair=0.1)
     with pytest.raises(ValueError, match=r"x0\[0\].*antipodal"):
         fleet.simulate(S2, [far], x0, np.zeros((2, 3)), **kw)
+
+
+def test_a_step_that_fails_names_the_agent():
+    q = latlon_to_point(0, 45)
+    w = S2.project(-q, np.array([0.0, 0.0, 0.01]))
+    x1 = S2.exp(-q, w)                                  # 0.01 rad from the target's antipode
+    x0 = np.array([latlon_to_point(0, 0), x1])
+    v0 = np.array([[0.0, 0.3, 0.0], S2.transport(-q, x1, -w) / 0.01])   # one step lands on the antipode
+    with pytest.raises(ValueError, match=r"step 2: agent 1: Sphere\(2\)\.log is undefined for antipodal points"):
+        fleet.simulate(S2, [Source(tuple(q), Ca=1.0, la=0.5)], x0, v0, alpha=0.1, mu=1.0, steps=5, h=0.01,
+                       Cr_pair=0.0, lr_pair=0.1)
+
+
+def test_a_control_field_with_extra_terms_refuses_a_batch_by_name():
+    from varp.attitude import attitude_setup
+    setup = attitude_setup("cone")
+    field = model.ControlField(setup.manifold, setup.sources, setup.alpha, setup.terms)
+    X = np.array([setup.x0, setup.x0])
+    with pytest.raises(ValueError, match=r"ControlField with extra potential terms \(BoresightCone\) takes one state"):
+        field(X, np.array([setup.v0, setup.v0]))

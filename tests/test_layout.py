@@ -110,23 +110,38 @@ def test_at_least_half_the_public_definitions_have_an_example():
         f"{with_example} of {len(defs)} public definitions have a >>> example, fewer than half"
 
 
+def _private(name: str) -> bool:
+    return name.startswith("_") and not name.startswith("__")
+
+
 def private_imports(path: Path) -> list[str]:
     """The private names (one leading _) a module of varp takes from another: imported by name
-    (`from .compiled import _integrate`), or read off an imported module (`compiled._kelly_stage`)."""
+    (`from .compiled import _integrate`), from a private module (`from .._checks import positive`,
+    `import varp._checks`), or read off an imported module (`compiled._kelly_stage`,
+    `kelly.compiled._kelly_field`)."""
     tree = ast.parse(path.read_text())
     found, modules = [], set()
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom) and node.module != "__future__":
+            where = f"{'.' * node.level}{node.module or ''}"
+            if any(_private(part) for part in (node.module or "").split(".")):
+                found.append(f"from {where} import {', '.join(a.name for a in node.names)}")
             for a in node.names:
-                if a.name.startswith("_") and not a.name.startswith("__"):
-                    found.append(f"from {'.' * node.level}{node.module or ''} import {a.name}")
+                if _private(a.name):
+                    found.append(f"from {where} import {a.name}")
                 modules.add(a.asname or a.name)
         elif isinstance(node, ast.Import):
-            modules.update((a.asname or a.name).split(".")[0] for a in node.names)
+            for a in node.names:
+                if any(_private(part) for part in a.name.split(".")):
+                    found.append(f"import {a.name}")
+                modules.add((a.asname or a.name).split(".")[0])
     for node in ast.walk(tree):
-        if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id in modules
-                and node.attr.startswith("_") and not node.attr.startswith("__")):
-            found.append(f"{node.value.id}.{node.attr}")
+        if isinstance(node, ast.Attribute) and _private(node.attr):
+            base = node.value
+            while isinstance(base, ast.Attribute):
+                base = base.value
+            if isinstance(base, ast.Name) and base.id in modules:
+                found.append(ast.unparse(node))
     return found
 
 
@@ -137,8 +152,10 @@ def test_no_module_imports_another_modules_private_name(path):
 
 def test_the_private_import_check_finds_both_forms(tmp_path):
     f = tmp_path / "m.py"
-    f.write_text("from .compiled import _integrate, simulate\nfrom . import compiled as C\nC._step(1)\nC.run()\n")
-    assert private_imports(f) == ["from .compiled import _integrate", "C._step"]
+    f.write_text("from .compiled import _integrate, simulate\nfrom . import compiled as C\nC._step(1)\nC.run()\n"
+                 "from .._checks import positive\nimport varp._checks\nimport varp\nvarp.kelly.compiled._field(1)\n")
+    assert private_imports(f) == ["from .compiled import _integrate", "from .._checks import positive",
+                                  "import varp._checks", "C._step", "varp.kelly.compiled._field"]
 
 
 BEYOND = re.findall(r"^    (\S.*?\S)\s{2,}(varp\.[\w.]+)$", varp.__doc__.split("Beyond the paper's equations")[1], flags=re.M)
@@ -155,3 +172,38 @@ def test_the_package_index_lists_every_folder_and_shared_module():
     modules = {p.name for p in (ROOT / "varp").glob("*.py") if p.name != "__init__.py"}
     assert folders | modules <= listed, f"not in varp's index: {sorted((folders | modules) - listed)}"
     assert len(BEYOND) >= 5
+
+
+def test_the_numba_cache_is_keyed_on_every_file_the_compiled_loops_compile_from():
+    """Every varp module whose names a compiled module uses inside its numba functions (or hands to
+    njit) is in varp.numba_cache.COMPILED_FROM, so a change to it compiles the loops afresh."""
+    from varp.numba_cache import COMPILED_FROM
+    found = set()
+    for path in MODULES:
+        text = path.read_text()
+        if "njit" not in text:
+            continue
+        tree = ast.parse(text)
+        imported = {}                      # local name -> the varp module it comes from
+        for node in tree.body:
+            if isinstance(node, ast.ImportFrom) and node.level:
+                base = path.parent.relative_to(ROOT / "varp").parts[:len(path.parent.relative_to(ROOT / "varp").parts)
+                                                                    - (node.level - 1)]
+                target = "/".join(base + tuple((node.module or "").split("."))).strip("/")
+                for a in node.names:
+                    module = f"{target}/{a.name}".strip("/") if not node.module else target
+                    imported[a.asname or a.name] = module
+        compiled = [n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)
+                    and any("njit" in ast.unparse(d) for d in n.decorator_list)]
+        used = {n.id for f in compiled for n in ast.walk(f) if isinstance(n, ast.Name)}
+        used |= {n.value.id for f in compiled for n in ast.walk(f)
+                 if isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name)}
+        wrapped = {ast.unparse(c.args[0]).split(".")[0] for c in ast.walk(tree) if isinstance(c, ast.Call)
+                   and isinstance(c.func, ast.Call) and "njit" in ast.unparse(c.func) and c.args}
+        for name in (used | wrapped) & set(imported):
+            module = imported[name]
+            file = module + ".py" if (ROOT / "varp" / (module + ".py")).is_file() else None
+            if file and file != str(path.relative_to(ROOT / "varp")):
+                found.add(file)
+    assert {"potentials.py", "batch.py", "kelly/model.py", "manifolds/compiled.py"} <= found, f"the check reads the compiled modules: {found}"
+    assert found <= set(COMPILED_FROM), f"compiled in but not keyed: {sorted(found - set(COMPILED_FROM))}"

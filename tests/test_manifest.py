@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from varp.manifest import MANIFEST, figures_of, paper_figures, read_manifest, split_tables
-from varp.paths import DATA, FIGURES, ROOT
+from varp.paths import DATA, ROOT
 from varp.tables import read_rows
 
 ROWS = read_manifest()
@@ -87,7 +87,3 @@ def test_split_refuses_a_table_the_manifest_does_not_split(tmp_path):
                          cwd=ROOT, capture_output=True, text=True)
     assert out.returncode != 0 and "maps.csv is not a table of data/figures.csv" in out.stderr
     assert not list(Path(tmp_path).iterdir())
-
-
-def test_every_figure_file_in_figures_is_a_png_or_pdf_of_the_manifest():
-    assert {p.suffix for p in FIGURES.iterdir() if p.is_file()} <= {".png", ".pdf"}

@@ -246,16 +246,21 @@ def _batches(M, rng):
 
 
 @pytest.mark.parametrize("name", ["Sphere(2)", "Euclidean(2)", "SO3()"])
-def test_each_face_is_its_kernel_after_the_checks_bit_for_bit(name):
+def test_a_kernel_on_a_batch_is_the_checked_face_point_by_point(name):
+    """The kernels broadcast over a batch (40, k) and give, row by row, what the checked face gives
+    for that one point: the batch path (a fleet's agents) and the one-state path (a model run) agree."""
     from varp.manifolds import SO3
     M = {"Sphere(2)": S2, "Euclidean(2)": Euclidean(2), "SO3()": SO3()}[name]
     x, v, y = _batches(M, np.random.default_rng(11))
-    np.testing.assert_array_equal(M.exp(x, v), M.exp_kernel(x, v))
-    np.testing.assert_array_equal(M.log(x, y), M.log_kernel(x, y))
-    np.testing.assert_array_equal(M.dist(x, y), M.dist_kernel(x, y))
-    np.testing.assert_array_equal(M.transport(x, y, v), M.transport_kernel(x, y, v))
-    # a batch of kernels is its points one by one
-    np.testing.assert_array_equal(M.log_kernel(x, y)[7], M.log_kernel(x[7], y[7]))
+    batch = dict(exp=M.exp_kernel(x, v), log=M.log_kernel(x, y), dist=M.dist_kernel(x, y),
+                 transport=M.transport_kernel(x, y, v))
+    for i in range(len(x)):
+        np.testing.assert_allclose(batch["exp"][i], M.exp(x[i], v[i]), rtol=0, atol=1e-15)
+        np.testing.assert_allclose(batch["log"][i], M.log(x[i], y[i]), rtol=0, atol=1e-15)
+        np.testing.assert_allclose(batch["dist"][i], M.dist(x[i], y[i]), rtol=0, atol=1e-15)
+        np.testing.assert_allclose(batch["transport"][i], M.transport(x[i], y[i], v[i]), rtol=0, atol=1e-15)
+    # with a point broadcast against a batch, as ControlField does (x[..., None, :] against its sources)
+    np.testing.assert_allclose(M.log_kernel(x[:1], y), np.array([M.log(x[0], yi) for yi in y]), rtol=0, atol=1e-15)
 
 
 def test_the_kernels_do_not_check_and_the_faces_do():

@@ -45,6 +45,7 @@ and, shared by all of them:
     paths.py       where data/ and figures/ are
     checks.py      input checks that name the parameter and the bad value
     warm.py        the numba loops several notebooks share, compiled once before make figures runs them
+    numba_cache.py where numba caches them: a folder keyed on the code they compile from other files
     parameters.py  a notebook's papermill parameters checked by name (a misspelt one is refused)
     uv_install.py  make setup's installer: uv, given the package index settings pip has
     __main__.py    `python -m varp split|ids`: the experiment tables split row by row for make
@@ -83,3 +84,7 @@ Beyond the paper's equations: what the code adds, and where it lives.
 """
 
 __version__ = "0.2.0"
+
+from .numba_cache import configure as _configure_numba_cache
+
+_configure_numba_cache()

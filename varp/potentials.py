@@ -162,22 +162,23 @@ def _slope_in(exp):
     return slope
 
 
-#: dV/dd = k_a e^{-d/l_a} + k_r e^{-d/l_r} at one distance d, in floats (eqs 2, 7, 20-21, 42), the
-#: coefficients (k_a, l_a, k_r, l_r) of `slope_columns`. This is the slope's one spelling: every
-#: compiled loop of varp (the Kelly robot's, the swarm's, M-VARP's on S^2) compiles this function
-#: with numba, and the step loops in plain Python call it.
-#:
-#: >>> round(slope(1.0, 0.8, 5.0, -6.0, 0.5), 6)      # Fig 3's target and obstacle at d = 1
-#: -0.157051
 slope = _slope_in(math.exp)
-slope.__doc__ = "dV/dd = k_a e^{-d/l_a} + k_r e^{-d/l_r} at one distance d (eqs 2, 7, 20-21, 42)."
+slope.__doc__ = """dV/dd = k_a e^{-d/l_a} + k_r e^{-d/l_r} at one distance d, in floats (eqs 2, 7, 20-21, 42),
+    with the coefficients (k_a, l_a, k_r, l_r) of `slope_columns`. This is the slope's one spelling: every
+    compiled loop of varp (the Kelly robot's, the swarm's, M-VARP's on S^2) compiles this function with
+    numba, and the step loops in plain Python call it.
 
-#: `slope` on arrays (numpy's exp, element by element): the numpy paths of the models call it.
-#:
-#: >>> slopes(np.array([0.0, 1.0]), 0.8, 5.0, -6.0, 0.5).round(6).tolist()
-#: [-5.2, -0.157051]
+    >>> round(slope(1.0, 0.8, 5.0, -6.0, 0.5), 6)      # Fig 3's target and obstacle at d = 1
+    -0.157027
+    """
+
 slopes = _slope_in(np.exp)
-slopes.__doc__ = "dV/dd = k_a e^{-d/l_a} + k_r e^{-d/l_r} at the distances d, an array (eqs 2, 7, 42)."
+slopes.__doc__ = """`slope` on arrays, numpy's exp element by element (eqs 2, 7, 42): the numpy paths of the
+    models call it.
+
+    >>> slopes(np.array([0.0, 1.0]), 0.8, 5.0, -6.0, 0.5).round(6).tolist()
+    [-5.2, -0.157027]
+    """
 
 
 def slope_columns(Ca, la, Cr, lr):
@@ -185,7 +186,7 @@ def slope_columns(Ca, la, Cr, lr):
 
         dV/dd(d) = k_a e^{-d/l_a} + k_r e^{-d/l_r},   k_a = C_a/l_a,  k_r = -C_r/l_r      (eqs 7, 42)
 
-    the pairs of `Source.terms()` padded to exactly two, for compiled loops that need a fixed shape:
+    padded to exactly two (every model and loop takes this layout, a fixed shape for the compiled ones):
     a term whose magnitude is 0 becomes (0, 1), which adds an exact 0 and never divides by its length.
     They are the arguments of `slope` after d. The values must have passed `check_magnitudes`.
 

@@ -204,7 +204,7 @@ class SphereCanvas:
         return np.column_stack([np.where(keep, x, np.nan), np.where(keep, y, np.nan)])
 
     def update(self, setup, run, title: str) -> None:
-        """Redraw for the set-up `setup` (a `SphereSetup` on S^2) and its run (eq 52).
+        """Redraw for the set-up `setup` (an `MvarpSetup` on S^2) and its run (eq 52).
 
         >>> import pandas as pd
         >>> from varp.manifolds import latlon_to_point

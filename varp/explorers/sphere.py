@@ -73,7 +73,7 @@ class SphereExplorer(P.Explorer):
         self.sliders = P.named_sliders(SLIDERS, list(self.defaults))
 
     def setup(self, overrides: dict):
-        """The `SphereSetup` of the panel with the table overrides `overrides` (`varp.mvarp.setups`).
+        """The `MvarpSetup` of the panel with the table overrides `overrides` (`varp.mvarp.setups`).
 
         >>> setup = SphereExplorer("fig15a").setup({"alpha": 2.0, "steps": 50})
         >>> setup.alpha, setup.steps, setup.h, [round(float(c), 4) for c in setup.target.position]

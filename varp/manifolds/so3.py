@@ -399,8 +399,8 @@ class SO3(Manifold):
     def log_kernel(self, x, y):
         """log_R(Q) = R log(R^T Q), unchecked: x, y (..., 9) rotations off each other's cut locus.
 
-        >>> np.round(vee(SO3().log_kernel(np.eye(3).ravel(), np.diag([1.0, -1.0, -1.0]).ravel()).reshape(3, 3)), 6).tolist()
-        [3.141593, 0.0, 0.0]
+        >>> np.round(vee(SO3().log_kernel(np.eye(3).ravel(), expm_so3([0.0, 0.3, 0.4]).ravel()).reshape(3, 3)), 12).tolist()
+        [0.0, 0.3, 0.4]
         """
         _, w = angle_axis(_T(_mat(x)) @ _mat(y))
         return _flat(_mat(x) @ hat(w))

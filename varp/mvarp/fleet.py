@@ -193,7 +193,8 @@ def simulate(manifold: Manifold, sources, x0, v0, alpha: float, mu: float, steps
             except NonFiniteValue:
                 raise non_finite_state("mvarp.fleet.simulate", step + 1, {"x": X.tolist(), "v": V.tolist()}) from None
             except ValueError as err:
-                raise ValueError(f"mvarp.fleet.simulate: step {step + 1}: {err}") from None
+                raise ValueError(f"mvarp.fleet.simulate: step {step + 1}: {_failing_agent(M, field, X, V, pair, coupled, h, damp)}"
+                                 f"{err}") from None
             finite = np.isfinite(X_next).all(axis=1) & np.isfinite(V_next).all(axis=1)
             if not finite.all():
                 i = int(np.flatnonzero(~finite)[0])
@@ -209,6 +210,21 @@ def simulate(manifold: Manifold, sources, x0, v0, alpha: float, mu: float, steps
     run["step"] = run["step"].astype(int)
     run["agent"] = run["agent"].astype(int)
     return run
+
+
+def _failing_agent(M, field, X, V, pair, coupled, h, damp) -> str:
+    """'agent i: ' for the first agent whose step, taken alone through the one-state faces, raises
+    (the batch's error names a point, not its agent); '' when none does alone."""
+    try:
+        P = pair_force(M, X, *pair) if coupled else np.zeros_like(X)
+    except ValueError:
+        return ""           # two agents antipodal: the error names both points
+    for i in range(len(X)):
+        try:
+            euler_step(M, X[i], V[i], field(X[i], V[i]) + P[i], h, damp)
+        except ValueError:
+            return f"agent {i}: "
+    return ""
 
 
 def agent(run: pd.DataFrame, i: int) -> pd.DataFrame:

@@ -126,6 +126,9 @@ class ControlField:
         """
         M = self.manifold
         x = np.asarray(x, dtype=float)
+        if self.terms and x.ndim > 1:
+            raise ValueError(f"ControlField with extra potential terms ({type(self.terms[0]).__name__}) takes one "
+                             f"state x of shape ({M.ambient_dim},), got a batch of shape {x.shape}")
         if len(self.sources) == 0:
             force = np.zeros(x.shape)
         else:

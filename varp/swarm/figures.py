@@ -124,7 +124,7 @@ def _log_edges(centres):
 
 @styled
 def phase_diagram(table, *, title=None, claims=None) -> Figure:
-    """The (C, l) diagram of `varp.swarm.report.phase_diagram` on log-spaced continuous axes.
+    """The (C, l) diagram of `varp.studies.swarm_scans.phase_diagram` on log-spaced continuous axes.
 
     Each cell is coloured by its majority regime; a dot marks the cells that were run (the others
     were filled from a uniform block round them), its size the share of seeds that agree. The dashed
