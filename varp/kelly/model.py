@@ -50,6 +50,10 @@ from ..potentials import Source, check_sources, planar_gradient, planar_terms  #
 
 TWO_PI = 2.0 * math.pi
 COLUMNS = ["t", "x", "y", "u", "v", "theta", "omega", "FR", "FL"]
+#: The thrusts the fans apply, added to a run's table when the fans are limited (FR, FL: commanded).
+APPLIED = ["FR_applied", "FL_applied"]
+#: Fans that give any thrust asked for, the law's assumption and every paper figure's: no limit.
+IDEAL_FANS = (-math.inf, math.inf)
 
 
 @dataclass(frozen=True)
@@ -131,6 +135,47 @@ def thrusts_from_gradient(gx, gy, cos_theta, sin_theta, alpha):
     return FR, FL
 
 
+def applied_thrust(F, F_min, F_max):
+    """The thrust a fan applies when commanded F: F clipped to [F_min, F_max]. The Kelly robot's
+    ducted fans only push and stop at 4.5 N (section 3.1): (F_min, F_max) = (0, 4.5); `IDEAL_FANS`
+    (-inf, inf) gives F itself, bit for bit.
+
+    Plain arithmetic, like `thrusts_from_gradient`: the compiled loops compile this function.
+
+    >>> applied_thrust(-0.3, 0.0, 4.5), applied_thrust(5.2, 0.0, 4.5), applied_thrust(1.25, *IDEAL_FANS)
+    (0.0, 4.5, 1.25)
+    """
+    if F < F_min:
+        return F_min
+    if F > F_max:
+        return F_max
+    return F
+
+
+def check_fan_limits(fan_limits) -> tuple[float, float]:
+    """(F_min, F_max) as floats: two numbers, not nan, F_min <= F_max, and a thrust between them
+    (F_min < inf, F_max > -inf); `IDEAL_FANS` is no limit.
+
+    >>> check_fan_limits((0, 4.5)), check_fan_limits(IDEAL_FANS)
+    ((0.0, 4.5), (-inf, inf))
+    >>> check_fan_limits((4.5, 0.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: fan_limits must be (F_min, F_max) with F_min <= F_max, got (4.5, 0.0)
+    """
+    try:
+        lo, hi = (float(f) for f in fan_limits)
+    except (TypeError, ValueError):
+        raise ValueError(f"fan_limits must be two numbers (F_min, F_max) in N, got {fan_limits!r}") from None
+    if math.isnan(lo) or math.isnan(hi):
+        raise ValueError(f"fan_limits must be numbers, not nan, got {tuple(fan_limits)!r}")
+    if lo > hi:
+        raise ValueError(f"fan_limits must be (F_min, F_max) with F_min <= F_max, got {tuple(fan_limits)!r}")
+    if lo == math.inf or hi == -math.inf:
+        raise ValueError(f"fan_limits must leave the fans some thrust, got {tuple(fan_limits)!r}")
+    return lo, hi
+
+
 def plant_rates(u, v, omega, FR, FL, cos_theta, sin_theta, m, mu, J, psi, r_f):
     """d/dt (x, y, u, v, theta, Omega) of the Kelly robot pushed by its fans (eq 5).
 
@@ -172,20 +217,26 @@ def fan_thrusts(sources, x: float, y: float, theta: float, alpha: float) -> tupl
     return thrusts_from_gradient(gx, gy, math.cos(theta), math.sin(theta), alpha)
 
 
-def derivatives(terms, alpha: float, robot: Robot, state):
-    """Right-hand side of eq 5 under the VARP law: d/dt (x, y, u, v, theta, Omega), and F_R, F_L.
+def derivatives(terms, alpha: float, robot: Robot, state, fan_limits=IDEAL_FANS):
+    """Right-hand side of eq 5 under the VARP law: d/dt (x, y, u, v, theta, Omega), and the commanded
+    F_R, F_L. The plant sees each thrust clipped to `fan_limits` (`applied_thrust`).
 
     >>> terms = planar_terms([Source((10.0, 0.0), Ca=4.0, la=5.0)])
     >>> rate, FR, FL = derivatives(terms, 0.2, KELLY, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
     >>> [round(r, 6) for r in rate], round(FR, 6), round(FL, 6)     # at rest, pushed straight ahead
     ([0.0, 0.0, 0.059858, 0.0, 0.0, 0.0], 0.154134, 0.154134)
+    >>> rate, FR, FL = derivatives(terms, 0.2, KELLY, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (0.0, 0.1))
+    >>> round(rate[2], 6), round(FR, 6)                  # commanded 0.154 N, applied 0.1 N per fan
+    (0.038835, 0.154134)
     """
     x, y, u, v, th, om = state
     gx, gy = planar_gradient(terms, x, y)
     c = math.cos(th)
     s = math.sin(th)
     FR, FL = thrusts_from_gradient(gx, gy, c, s, alpha)
-    return plant_rates(u, v, om, FR, FL, c, s, robot.m, robot.mu, robot.J, robot.psi, robot.r_f), FR, FL
+    lo, hi = fan_limits
+    return plant_rates(u, v, om, applied_thrust(FR, lo, hi), applied_thrust(FL, lo, hi), c, s, robot.m, robot.mu,
+                       robot.J, robot.psi, robot.r_f), FR, FL
 
 
 def check_start(sources, start) -> tuple[float, float]:
@@ -261,25 +312,25 @@ def check_run(t_final: float, h: float, robot: Robot, method: str = "euler") -> 
     return steps
 
 
-def _euler_step(terms, alpha, robot, state, h, rate):
+def _euler_step(terms, alpha, robot, state, h, rate, fan_limits=IDEAL_FANS):
     """Forward Euler (eqs 29-32): state + h * rate, with `rate` evaluated at `state`."""
     return tuple(s + h * r for s, r in zip(state, rate))
 
 
-def _rk4_step(terms, alpha, robot, state, h, rate):
+def _rk4_step(terms, alpha, robot, state, h, rate, fan_limits=IDEAL_FANS):
     """Classical fourth-order Runge-Kutta, the thrust law evaluated at every stage (not in the paper:
     the reference against which notebook 05 measures forward Euler's error)."""
     k1 = rate
-    k2 = derivatives(terms, alpha, robot, tuple(s + 0.5 * h * k for s, k in zip(state, k1)))[0]
-    k3 = derivatives(terms, alpha, robot, tuple(s + 0.5 * h * k for s, k in zip(state, k2)))[0]
-    k4 = derivatives(terms, alpha, robot, tuple(s + h * k for s, k in zip(state, k3)))[0]
+    k2 = derivatives(terms, alpha, robot, tuple(s + 0.5 * h * k for s, k in zip(state, k1)), fan_limits)[0]
+    k3 = derivatives(terms, alpha, robot, tuple(s + 0.5 * h * k for s, k in zip(state, k2)), fan_limits)[0]
+    k4 = derivatives(terms, alpha, robot, tuple(s + h * k for s, k in zip(state, k3)), fan_limits)[0]
     return tuple(s + h / 6.0 * (a + 2.0 * b + 2.0 * c + d)
                  for s, a, b, c, d in zip(state, k1, k2, k3, k4))
 
 
 def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: float = 0.01, *,
              u0: float = 0.0, v0: float = 0.0, omega0: float = 0.0,
-             robot: Robot = KELLY, method: str = "euler") -> pd.DataFrame:
+             robot: Robot = KELLY, method: str = "euler", fan_limits=IDEAL_FANS) -> pd.DataFrame:
     """Simulate the VARP-controlled Kelly robot by forward Euler (eqs 29-32).
 
     x_{n+1} = x_n + h u_n,  u_{n+1} = u_n + h [-(mu/m) u_n + (F_R + F_L) cos(theta_n) / m]    (29-30)
@@ -309,12 +360,17 @@ def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: flo
         Physical constants; `KELLY` is section 3.1's robot.
     method : {"euler", "rk4"}
         "euler" is the paper's forward Euler; "rk4" the classical Runge-Kutta reference.
+    fan_limits : (float, float)
+        (F_min, F_max) in N: each commanded thrust is clipped to it before the plant (eq 5) sees it
+        (`applied_thrust`). The default `IDEAL_FANS` is no limit, the paper's (and the same run bit
+        for bit); the Kelly robot's fans only push and stop at 4.5 N: (0, 4.5).
 
     Returns
     -------
     pandas.DataFrame
         One row per step, initial state included: t x y u v theta omega FR FL, with theta wrapped
-        to [0, 2 pi) and FR, FL the thrusts commanded at that row's state.
+        to [0, 2 pi) and FR, FL the thrusts commanded at that row's state; with limited fans also
+        FR_applied, FL_applied, the thrusts the plant got.
 
     >>> target = [Source((10.0, 0.0), Ca=4.0, la=5.0)]          # straight ahead: no turn
     >>> run = simulate(target, (0.0, 0.0), 0.0, alpha=0.2, t_final=1.0)
@@ -334,6 +390,8 @@ def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: flo
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     step = _euler_step if method == "euler" else _rk4_step
+    fan_limits = check_fan_limits(fan_limits)
+    limited = fan_limits != IDEAL_FANS
     alpha = positive("alpha", alpha)
     t_final = positive("t_final", t_final)
     h = positive("h", h)
@@ -343,17 +401,22 @@ def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: flo
              theta0, finite_real("omega0", omega0))
     terms = planar_terms(sources)
 
-    out = np.empty((steps + 1, len(COLUMNS)))
+    columns = COLUMNS + APPLIED if limited else COLUMNS
+    out = np.empty((steps + 1, len(columns)))
+    lo, hi = fan_limits
     for n in range(steps + 1):
-        rate, FR, FL = derivatives(terms, alpha, robot, state)
+        rate, FR, FL = derivatives(terms, alpha, robot, state, fan_limits)
         out[n, 1:7] = state
         out[n, 7] = FR
         out[n, 8] = FL
+        if limited:
+            out[n, 9] = applied_thrust(FR, lo, hi)
+            out[n, 10] = applied_thrust(FL, lo, hi)
         if n == steps:
             break
-        state = step(terms, alpha, robot, state, h, rate)
+        state = step(terms, alpha, robot, state, h, rate, fan_limits)
         if not math.isfinite(sum(state)):
             raise non_finite_state("kelly.simulate", n + 1, dict(zip(COLUMNS[1:7], state)))
     out[:, 0] = np.arange(steps + 1) * h
     out[:, 5] = wrap_angle(out[:, 5])
-    return pd.DataFrame(out, columns=COLUMNS)
+    return pd.DataFrame(out, columns=columns)

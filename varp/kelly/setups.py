@@ -68,6 +68,7 @@ class KellySetup:
     robot: model.Robot
     overrides: dict = field(default_factory=dict)
     method: str = "euler"
+    fan_limits: tuple = model.IDEAL_FANS      # (F_min, F_max), N: `model.simulate`'s; ideal fans by default
 
     @property
     def sources(self) -> tuple:
@@ -87,7 +88,7 @@ class KellySetup:
         """
         return model.simulate(self.sources, self.start, self.theta0, self.alpha, self.t_final, self.h,
                               u0=self.u0, v0=self.v0, omega0=self.omega0, robot=self.robot,
-                              method=self.method)
+                              method=self.method, fan_limits=self.fan_limits)
 
 
 def kelly_rows(path=KELLY_TABLE) -> dict:
