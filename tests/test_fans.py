@@ -1,6 +1,8 @@
-"""The Kelly robot's fans as built (issue 26, actuators): each commanded thrust is clipped to
-fan_limits = (F_min, F_max) before the plant (eq 5) sees it; the default, ideal fans, is the paper's
-run. Pinned to a plain-Python reference written here from the equations, not from varp's functions."""
+"""The Kelly robot as built (issue 26): fans clipped to fan_limits = (F_min, F_max) before the plant
+(eq 5) sees them, or allocated turn first; the law seen through a camera (frames, latency, noise, held
+thrusts). The defaults, ideal fans and no camera, are the paper's run. Each is pinned to a plain-Python
+reference written here from the equations, not from varp's functions, and the compiled twin to the
+model bit for bit."""
 
 import math
 from dataclasses import replace
@@ -9,6 +11,7 @@ import numpy as np
 import pytest
 
 from varp.kelly import compiled, model
+from varp.kelly.sensing import Camera
 from varp.kelly.setups import kelly_setup
 
 
@@ -107,3 +110,120 @@ def test_bad_fan_limits_are_refused_by_name_before_any_step(limits, match):
         model.simulate(kelly_setup("fig02").sources, (0.0, 0.0), 0.0, 0.2, 1.0, fan_limits=limits)
     with pytest.raises(ValueError, match=f"fan_limits.*{match}"):
         compiled.trajectory(replace(kelly_setup("fig02", {"t_final": 1.0}), fan_limits=limits))
+
+
+def reference_allocation(FR, FL, lo, hi):
+    """The turn kept first, from its definition: the feasible (aR, aL) nearest to (FR, FL) among those
+    whose difference is the commanded one clipped to the largest turn the fans can make, found by a
+    fine search over the sum (not by the closed form of varp.kelly.model.allocated_thrusts)."""
+    D = min(max(FR - FL, lo - hi), hi - lo)
+    sums = np.linspace(2 * lo, 2 * hi, 200001)
+    aR, aL = (sums + D) / 2, (sums - D) / 2
+    ok = (aR >= lo - 1e-12) & (aR <= hi + 1e-12) & (aL >= lo - 1e-12) & (aL <= hi + 1e-12)
+    k = np.argmin(np.where(ok, np.abs(sums - (FR + FL)), np.inf))
+    return aR[k], aL[k]
+
+
+@pytest.mark.parametrize("FR, FL", [(0.5, -0.3), (-0.2, -0.1), (5.0, 4.0), (6.0, -2.0), (1.0, 2.0), (0.3, 0.2)])
+def test_the_torque_first_allocation_is_the_nearest_feasible_pair_that_keeps_the_turn(FR, FL):
+    aR, aL = model.allocated_thrusts(FR, FL, 0.0, 4.5)
+    rR, rL = reference_allocation(FR, FL, 0.0, 4.5)
+    assert 0.0 <= aR <= 4.5 and 0.0 <= aL <= 4.5
+    assert aR == pytest.approx(rR, abs=1e-4) and aL == pytest.approx(rL, abs=1e-4)
+    if 0.0 <= FR <= 4.5 and 0.0 <= FL <= 4.5:                        # a feasible request is met
+        assert (aR, aL) == pytest.approx((FR, FL), abs=1e-15)
+
+
+def test_a_torque_first_run_is_the_equations_with_the_allocation_and_the_twin_bit_for_bit():
+    setup = replace(kelly_setup("fig03", {"t_final": 60.0}), fan_limits=(0.0, 4.5), allocation="torque_first")
+    run = setup.simulate()
+    np.testing.assert_array_equal(run.to_numpy(), compiled.trajectory(setup).to_numpy())
+    aR, aL = np.array([model.allocated_thrusts(r, l, 0.0, 4.5) for r, l in zip(run["FR"], run["FL"])]).T
+    np.testing.assert_array_equal(run["FR_applied"].to_numpy(), aR)
+    np.testing.assert_array_equal(run["FL_applied"].to_numpy(), aL)
+    assert (run["FR_applied"] - run["FL_applied"]).abs().max() > 0.0
+    with pytest.raises(ValueError, match="allocation must be one of"):
+        replace(setup, allocation="torque").simulate()
+
+
+# --- the law seen through the lab's cameras (varp.kelly.sensing) -----------------------------------------
+
+
+def reference_camera_run(setup, camera):
+    """The sampled loop from its definition: at every frame k (every P steps) the law of eqs 7, 20-23
+    sees the state of L steps before plus frame k's noise, its thrusts are held (and clipped) until the
+    next frame, and eq 5 moves the true state by forward Euler."""
+    lo, hi = setup.fan_limits
+    rb, h = setup.robot, setup.h
+    steps = round(setup.t_final / h)
+    P, L, noise = camera.plan(steps, h)
+    x, y = setup.start
+    u, v, th, om = setup.u0, setup.v0, setup.theta0, setup.omega0
+    history = [(x, y, th)]
+    rows = []
+    for n in range(steps + 1):
+        if n % P == 0:
+            xs, ys, ts = history[max(0, n - L)]
+            e = noise[n // P]
+            xs, ys, ts = xs + e[0], ys + e[1], ts + e[2]
+            gx = gy = 0.0
+            for src in setup.sources:
+                dx, dy = xs - src.position[0], ys - src.position[1]
+                d = math.sqrt(dx * dx + dy * dy)
+                slope = (src.Ca / src.la) * math.exp(-d / src.la) - (src.Cr / src.lr if src.Cr else 0.0) * math.exp(-d / src.lr)
+                gx, gy = gx + slope / d * dx, gy + slope / d * dy
+            c, s = math.cos(ts), math.sin(ts)
+            F1, F2 = -0.5 * gx, -0.5 * gy
+            FR = 0.5 * setup.alpha + (c - s) * F1 + (s + c) * F2
+            FL = 0.5 * setup.alpha + (c + s) * F1 + (s - c) * F2
+            aR, aL = min(max(FR, lo), hi), min(max(FL, lo), hi)
+        rows.append((x, y, u, v, th, om, FR, FL, aR, aL))
+        c, s = math.cos(th), math.sin(th)
+        du, dv = (-rb.mu * u + (aR + aL) * c) / rb.m, (-rb.mu * v + (aR + aL) * s) / rb.m
+        dom = (-rb.psi * om + (aR - aL) * rb.r_f) / rb.J
+        x, y, u, v, th, om = x + h * u, y + h * v, u + h * du, v + h * dv, th + h * om, om + h * dom
+        history.append((x, y, th))
+    return np.array(rows)
+
+
+@pytest.mark.parametrize("camera, limits", [(Camera(rate_hz=50.0, latency=0.05, sigma_xy=0.01, sigma_theta=0.02, seed=3), (0.0, 4.5)),
+                                            (Camera(rate_hz=25.0, latency=0.2), (-math.inf, math.inf)),
+                                            (Camera(rate_hz=100.0, sigma_xy=0.05, seed=9), (0.0, 4.5))])
+def test_a_camera_run_is_the_sampled_loop_of_its_definition_and_the_twin_bit_for_bit(camera, limits):
+    setup = replace(kelly_setup("fig03", {"t_final": 30.0}), fan_limits=limits, camera=camera)
+    run = setup.simulate()
+    ref = reference_camera_run(setup, camera)
+    np.testing.assert_allclose(state(run), ref[:, :4], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(run[["FR", "FL", "FR_applied", "FL_applied"]].to_numpy(), ref[:, 6:], rtol=0, atol=1e-9)
+    np.testing.assert_array_equal(run.to_numpy(), compiled.trajectory(setup).to_numpy())
+    np.testing.assert_array_equal(run.to_numpy(), setup.simulate().to_numpy())           # the same noise each run
+
+
+def test_a_camera_at_the_step_rate_with_no_latency_or_noise_is_the_ideal_run_bit_for_bit():
+    setup = kelly_setup("fig03", {"t_final": 30.0})
+    seen = replace(setup, camera=Camera(rate_hz=1.0 / setup.h)).simulate()
+    np.testing.assert_array_equal(seen[model.COLUMNS].to_numpy(), setup.simulate().to_numpy())
+
+
+@pytest.mark.parametrize("camera, match", [(dict(rate_hz=150.0), "faster than the step rate"),
+                                           (dict(rate_hz=30.0), "does not divide the step rate"),
+                                           (dict(rate_hz=50.0, latency=-0.01), "Camera.latency must be >= 0"),
+                                           (dict(rate_hz=50.0, latency=0.015), "not a whole number of steps"),
+                                           (dict(rate_hz=50.0, sigma_xy=float("nan")), "Camera.sigma_xy must be finite")])
+def test_bad_cameras_are_refused_by_name_before_any_step(camera, match):
+    with pytest.raises(ValueError, match=match):
+        replace(kelly_setup("fig03", {"t_final": 1.0}), camera=Camera(**camera)).simulate()
+
+
+def test_a_fleet_takes_the_fans_limits_on_both_paths_and_one_robot_is_the_single_run():
+    from varp.kelly import fleet
+    setup = kelly_setup("fig03", {"t_final": 30.0})
+    kw = dict(Cr_pair=1.0, lr_pair=0.5, fan_limits=(0.0, 4.5), allocation="torque_first")
+    starts, theta0 = [(0.0, 0.0), (1.0, -1.0)], [setup.theta0, 0.3]
+    a = fleet.simulate(setup.sources, starts, theta0, setup.alpha, 30.0, **kw)
+    b = fleet.simulate(setup.sources, starts, theta0, setup.alpha, 30.0, compiled_loop=True, **kw)
+    assert list(a.columns)[-2:] == model.APPLIED and a["FR_applied"].min() >= 0.0
+    np.testing.assert_array_equal(a.to_numpy(), b.to_numpy())
+    one = fleet.simulate(setup.sources, starts[:1], theta0[:1], setup.alpha, 30.0, **kw)
+    single = replace(setup, fan_limits=(0.0, 4.5), allocation="torque_first").simulate()
+    np.testing.assert_array_equal(fleet.agent(one, 0).to_numpy(), single.to_numpy())

@@ -60,6 +60,7 @@ Equation index: where each equation of the paper that the code implements lives.
     eq 7        varp.potentials.slopes
     eq 20-21    varp.kelly.model.thrusts_from_gradient
     eq 22-23    varp.kelly.model.fan_thrusts
+    eq 22-23    varp.kelly.model.allocated_thrusts
     eq 29-32    varp.kelly.model.simulate
     eq 33       varp.manifolds.base.Manifold.log
     eq 40       varp.mvarp.model.potential
@@ -80,6 +81,8 @@ Beyond the paper's equations: what the code adds, and where it lives.
     energy balance of eq 43         varp.studies.energy.symbolic_balance
     energy split of eq 52's step    varp.studies.energy.euler_energy_split
     geodesic Heun step              varp.mvarp.model.heun_step
+    fans as built (0 to 4.5 N)      varp.kelly.model.applied_thrust
+    the lab's cameras               varp.kelly.sensing.Camera
     other potential profiles        varp.potentials.shape_slope
 """
 

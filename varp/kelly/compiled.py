@@ -45,6 +45,7 @@ from .setups import KellySetup
 _slope = njit(cache=True, nogil=True)(slope)
 _thrusts = njit(cache=True, nogil=True)(model.thrusts_from_gradient)
 _applied = njit(cache=True, nogil=True)(model.applied_thrust)
+_allocated = njit(cache=True, nogil=True)(model.allocated_thrusts)
 _plant = njit(cache=True, nogil=True)(model.plant_rates)
 
 METHODS = model.METHODS
@@ -85,35 +86,38 @@ def _kelly_field(src, x, y):
 
 
 @njit(cache=True, nogil=True)
-def _kelly_rates(gx, gy, alpha, m, mu, J, psi, r_f, lo, hi, u, v, th, om):
+def _kelly_rates(gx, gy, alpha, m, mu, J, psi, r_f, lo, hi, tf, u, v, th, om):
     """d/dt (x, y, u, v, theta, Omega) of eq 5 under the law of eqs 20-23, the commanded F_R, F_L and
-    the applied ones (clipped to [lo, hi], `model.applied_thrust`)."""
+    the applied ones (`model.fan_outputs`: clipped to [lo, hi], or allocated turn first if `tf`)."""
     c = math.cos(th)
     s = math.sin(th)
     FR, FL = _thrusts(gx, gy, c, s, alpha)                   # eqs 20-23, varp.kelly.model's code
-    aR = _applied(FR, lo, hi)
-    aL = _applied(FL, lo, hi)
+    if tf:
+        aR, aL = _allocated(FR, FL, lo, hi)                  # varp.kelly.model's code
+    else:
+        aR = _applied(FR, lo, hi)
+        aL = _applied(FL, lo, hi)
     r = _plant(u, v, om, aR, aL, c, s, m, mu, J, psi, r_f)   # eq 5, varp.kelly.model's code
     return r[0], r[1], r[2], r[3], r[4], r[5], FR, FL, aR, aL
 
 
 @njit(cache=True, nogil=True)
-def kelly_stage(src, alpha, m, mu, J, psi, r_f, lo, hi, x, y, u, v, th, om):
+def kelly_stage(src, alpha, m, mu, J, psi, r_f, lo, hi, tf, x, y, u, v, th, om):
     """The rates of eq 5 at a state (an RK4 stage), the fans limited to [lo, hi]."""
     g = _kelly_field(src, x, y)
-    return _kelly_rates(g[0], g[1], alpha, m, mu, J, psi, r_f, lo, hi, u, v, th, om)
+    return _kelly_rates(g[0], g[1], alpha, m, mu, J, psi, r_f, lo, hi, tf, u, v, th, om)
 
 
 @njit(cache=True, nogil=True)
-def _kelly_step(src, alpha, m, mu, J, psi, r_f, lo, hi, h, rk4, x, y, u, v, th, om, r):
+def _kelly_step(src, alpha, m, mu, J, psi, r_f, lo, hi, tf, h, rk4, x, y, u, v, th, om, r):
     """One step from the state, `r` its rates: forward Euler (eqs 29-32) or classical RK4."""
     if not rk4:
         return (x + h * r[0], y + h * r[1], u + h * r[2], v + h * r[3], th + h * r[4], om + h * r[5])
-    b = kelly_stage(src, alpha, m, mu, J, psi, r_f, lo, hi, x + 0.5 * h * r[0], y + 0.5 * h * r[1],
+    b = kelly_stage(src, alpha, m, mu, J, psi, r_f, lo, hi, tf, x + 0.5 * h * r[0], y + 0.5 * h * r[1],
                      u + 0.5 * h * r[2], v + 0.5 * h * r[3], th + 0.5 * h * r[4], om + 0.5 * h * r[5])
-    c = kelly_stage(src, alpha, m, mu, J, psi, r_f, lo, hi, x + 0.5 * h * b[0], y + 0.5 * h * b[1],
+    c = kelly_stage(src, alpha, m, mu, J, psi, r_f, lo, hi, tf, x + 0.5 * h * b[0], y + 0.5 * h * b[1],
                      u + 0.5 * h * b[2], v + 0.5 * h * b[3], th + 0.5 * h * b[4], om + 0.5 * h * b[5])
-    d = kelly_stage(src, alpha, m, mu, J, psi, r_f, lo, hi, x + h * c[0], y + h * c[1],
+    d = kelly_stage(src, alpha, m, mu, J, psi, r_f, lo, hi, tf, x + h * c[0], y + h * c[1],
                      u + h * c[2], v + h * c[3], th + h * c[4], om + h * c[5])
     w = h / 6.0
     return (x + w * (r[0] + 2.0 * b[0] + 2.0 * c[0] + d[0]), y + w * (r[1] + 2.0 * b[1] + 2.0 * c[1] + d[1]),
@@ -125,7 +129,8 @@ def _kelly_step(src, alpha, m, mu, J, psi, r_f, lo, hi, h, rk4, x, y, u, v, th, 
 def _kelly_batch(state0, alpha, src, robot, h, steps, rk4, arrival_radius, collision_radius,
                  stop_reached, stop_collided, out):
     """Run every trajectory i of the batch; out[i] gets its summary (columns _KELLY_SUMMARY)."""
-    m, mu, J, psi, r_f, lo, hi = robot[0], robot[1], robot[2], robot[3], robot[4], robot[5], robot[6]
+    m, mu, J, psi, r_f, lo, hi, tf = (robot[0], robot[1], robot[2], robot[3], robot[4], robot[5], robot[6],
+                                      robot[7] != 0.0)
     for i in range(state0.shape[0]):
         x, y, u, v, th, om = state0[i, 0], state0[i, 1], state0[i, 2], state0[i, 3], state0[i, 4], state0[i, 5]
         a = alpha[i]
@@ -146,12 +151,12 @@ def _kelly_batch(state0, alpha, src, robot, h, steps, rk4, arrival_radius, colli
                 collision = n
             if arrival < 0 and d_t <= arrival_radius:
                 arrival = n
-            r = _kelly_rates(gx, gy, a, m, mu, J, psi, r_f, lo, hi, u, v, th, om)
+            r = _kelly_rates(gx, gy, a, m, mu, J, psi, r_f, lo, hi, tf, u, v, th, om)
             peak = max(peak, abs(r[6]), abs(r[7]))
             if (stop_collided and collision >= 0) or (stop_reached and arrival >= 0) or n == steps:
                 last = n
                 break
-            x, y, u, v, th, om = _kelly_step(src_i, a, m, mu, J, psi, r_f, lo, hi, h, rk4, x, y, u, v, th, om, r)
+            x, y, u, v, th, om = _kelly_step(src_i, a, m, mu, J, psi, r_f, lo, hi, tf, h, rk4, x, y, u, v, th, om, r)
             if not math.isfinite(x + y + u + v + th + om):   # a NaN or an overflow anywhere
                 last = n + 1
                 arrival = -1
@@ -179,12 +184,13 @@ def _kelly_record(state0, alpha, src, robot, h, steps, rk4, out):
 
     Returns -1, or the step at which the state stopped being finite.
     """
-    m, mu, J, psi, r_f, lo, hi = robot[0], robot[1], robot[2], robot[3], robot[4], robot[5], robot[6]
+    m, mu, J, psi, r_f, lo, hi, tf = (robot[0], robot[1], robot[2], robot[3], robot[4], robot[5], robot[6],
+                                      robot[7] != 0.0)
     x, y, u, v, th, om = state0[0, 0], state0[0, 1], state0[0, 2], state0[0, 3], state0[0, 4], state0[0, 5]
     a = alpha[0]
     src0 = src[0]
     for n in range(steps + 1):
-        r = kelly_stage(src0, a, m, mu, J, psi, r_f, lo, hi, x, y, u, v, th, om)
+        r = kelly_stage(src0, a, m, mu, J, psi, r_f, lo, hi, tf, x, y, u, v, th, om)
         out[n, 0] = n * h
         out[n, 1] = x
         out[n, 2] = y
@@ -199,9 +205,49 @@ def _kelly_record(state0, alpha, src, robot, h, steps, rk4, out):
             out[n, 10] = r[9]
         if n == steps:
             break
-        x, y, u, v, th, om = _kelly_step(src0, a, m, mu, J, psi, r_f, lo, hi, h, rk4, x, y, u, v, th, om, r)
+        x, y, u, v, th, om = _kelly_step(src0, a, m, mu, J, psi, r_f, lo, hi, tf, h, rk4, x, y, u, v, th, om, r)
         if not math.isfinite(x + y + u + v + th + om):
             return n + 1
+    return -1
+
+
+@njit(cache=True, nogil=True)
+def _kelly_record_camera(state0, alpha, src, robot, h, steps, period, delay, noise, out):
+    """One trajectory seen through a camera (`varp.kelly.sensing`): the law at every `period`-th step
+    from the state `delay` steps old plus that frame's `noise` row, its thrusts held; out[n] as
+    `_kelly_record`'s with the applied thrusts. Returns -1, or the step where the state went non-finite."""
+    m, mu, J, psi, r_f, lo, hi, tf = (robot[0], robot[1], robot[2], robot[3], robot[4], robot[5], robot[6],
+                                      robot[7] != 0.0)
+    x, y, u, v, th, om = state0[0, 0], state0[0, 1], state0[0, 2], state0[0, 3], state0[0, 4], state0[0, 5]
+    a = alpha[0]
+    src0 = src[0]
+    seen = np.empty((delay + 1, 3))         # a ring of the last delay + 1 (x, y, theta); `head` the oldest
+    for j in range(delay + 1):
+        seen[j, 0], seen[j, 1], seen[j, 2] = x, y, th
+    head = 0
+    FR = FL = aR = aL = 0.0
+    for n in range(steps + 1):
+        if n % period == 0:
+            k = n // period
+            g = _kelly_field(src0, seen[head, 0] + noise[k, 0], seen[head, 1] + noise[k, 1])
+            th_seen = seen[head, 2] + noise[k, 2]
+            FR, FL = _thrusts(g[0], g[1], math.cos(th_seen), math.sin(th_seen), a)
+            if tf:
+                aR, aL = _allocated(FR, FL, lo, hi)
+            else:
+                aR = _applied(FR, lo, hi)
+                aL = _applied(FL, lo, hi)
+        out[n, 0] = n * h
+        out[n, 1], out[n, 2], out[n, 3], out[n, 4], out[n, 5], out[n, 6] = x, y, u, v, th, om
+        out[n, 7], out[n, 8], out[n, 9], out[n, 10] = FR, FL, aR, aL
+        if n == steps:
+            break
+        r = _plant(u, v, om, aR, aL, math.cos(th), math.sin(th), m, mu, J, psi, r_f)
+        x, y, u, v, th, om = x + h * r[0], y + h * r[1], u + h * r[2], v + h * r[3], th + h * r[4], om + h * r[5]
+        if not math.isfinite(x + y + u + v + th + om):
+            return n + 1
+        seen[head, 0], seen[head, 1], seen[head, 2] = x, y, th
+        head = (head + 1) % (delay + 1)
     return -1
 
 
@@ -215,7 +261,8 @@ def fleet_record(state0, alpha, src, pair, robot, h, steps, out):
     `potentials.slope_columns`. The arithmetic is `varp.kelly.fleet.simulate`'s, in its order, so the
     numbers are the same bit for bit. Returns -1, or the step at which a state stopped being finite.
     """
-    m, mu, J, psi, r_f, lo, hi = robot[0], robot[1], robot[2], robot[3], robot[4], robot[5], robot[6]
+    m, mu, J, psi, r_f, lo, hi, tf = (robot[0], robot[1], robot[2], robot[3], robot[4], robot[5], robot[6],
+                                      robot[7] != 0.0)
     n = state0.shape[0]
     S = state0.copy()
     R = np.empty((n, 6))
@@ -241,12 +288,15 @@ def fleet_record(state0, alpha, src, pair, robot, h, steps, out):
                     py += f * dy
                 gx += px
                 gy += py
-            r = _kelly_rates(gx, gy, alpha, m, mu, J, psi, r_f, lo, hi, u, v, th, om)
+            r = _kelly_rates(gx, gy, alpha, m, mu, J, psi, r_f, lo, hi, tf, u, v, th, om)
             for c in range(6):
                 R[i, c] = r[c]
                 out[k, i, 2 + c] = S[i, c]
             out[k, i, 8] = r[6]
             out[k, i, 9] = r[7]
+            if out.shape[2] > 10:                  # limited fans: the applied thrusts too
+                out[k, i, 10] = r[8]
+                out[k, i, 11] = r[9]
         if k == steps:
             break
         for i in range(n):
@@ -259,14 +309,15 @@ def fleet_record(state0, alpha, src, pair, robot, h, steps, out):
     return -1
 
 
-def robot_array(robot, fan_limits=model.IDEAL_FANS) -> np.ndarray:
-    """A Robot's constants and its fans' limits (m, mu, J, psi, r_f, F_min, F_max) as the compiled
-    loops take them.
+def robot_array(robot, fan_limits=model.IDEAL_FANS, allocation="clip") -> np.ndarray:
+    """A Robot's constants, its fans' limits and their allocation (m, mu, J, psi, r_f, F_min, F_max,
+    1 if torque_first else 0) as the compiled loops take them.
 
-    >>> robot_array(model.KELLY, (0.0, 4.5)).tolist()
-    [5.15, 4.5, 0.5, 0.064, 0.124, 0.0, 4.5]
+    >>> robot_array(model.KELLY, (0.0, 4.5), "torque_first").tolist()
+    [5.15, 4.5, 0.5, 0.064, 0.124, 0.0, 4.5, 1.0]
     """
-    return np.array([robot.m, robot.mu, robot.J, robot.psi, robot.r_f, *model.check_fan_limits(fan_limits)])
+    return np.array([robot.m, robot.mu, robot.J, robot.psi, robot.r_f, *model.check_fan_limits(fan_limits),
+                     float(model.check_allocation(allocation))])
 
 
 def source_row(source) -> tuple:
@@ -303,7 +354,7 @@ def _kelly_arrays(setup, vary: dict, n: int):
     src[:, 0, 2], src[:, 0, 3], src[:, 0, 4], src[:, 0, 5] = B.target_terms(vary, T, n, where)
     for j, o in enumerate(setup.obstacles, start=1):
         src[:, j] = source_row(o)
-    return np.ascontiguousarray(state0), np.ascontiguousarray(alpha), src, robot_array(setup.robot, setup.fan_limits)
+    return np.ascontiguousarray(state0), np.ascontiguousarray(alpha), src, robot_array(setup.robot, setup.fan_limits, setup.allocation)
 
 
 def batch(setup, vary: dict | None = None, *, arrival_radius: float, collision_radius: float,
@@ -392,7 +443,18 @@ def trajectory(setup):
     model.check_start(setup.sources, setup.start)
     steps = model.check_run(setup.t_final, setup.h, setup.robot, setup.method)
     state0, alpha, src, robot = _kelly_arrays(setup, {}, 1)
-    columns = model.COLUMNS + (model.APPLIED if tuple(setup.fan_limits) != model.IDEAL_FANS else [])
+    if setup.camera is not None:                   # the law sees the robot through a camera
+        if setup.method != "euler":
+            raise ValueError(f"a run seen through a camera is stepped by forward Euler only, got method {setup.method!r}")
+        period, delay, noise = setup.camera.plan(steps, setup.h)
+        out = np.empty((steps + 1, len(model.COLUMNS) + 2))
+        failed = _kelly_record_camera(state0, alpha, src, robot, float(setup.h), steps, period, delay, noise, out)
+        if failed >= 0:
+            raise non_finite_state("kelly.compiled.trajectory", int(failed), {"step": int(failed)})
+        out[:, 5] = model.wrap_angle(out[:, 5])
+        return pd.DataFrame(out, columns=model.COLUMNS + model.APPLIED)
+    limited = tuple(setup.fan_limits) != model.IDEAL_FANS or setup.allocation != "clip"
+    columns = model.COLUMNS + (model.APPLIED if limited else [])
     out = np.empty((steps + 1, len(columns)))
     failed = _kelly_record(state0, alpha, src, robot, float(setup.h), steps, setup.method == "rk4", out)
     if failed >= 0:

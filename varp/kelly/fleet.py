@@ -34,7 +34,21 @@ import pandas as pd
 from ..checks import check_memory, finite_real, non_finite_state, positive
 from ..potentials import Source, check_sources, planar_gradient, planar_terms, slope_columns
 from . import compiled
-from .model import COLUMNS, KELLY, Robot, check_run, check_start, plant_rates, thrusts_from_gradient, wrap_angle
+from .model import (
+    APPLIED,
+    COLUMNS,
+    IDEAL_FANS,
+    KELLY,
+    Robot,
+    check_allocation,
+    check_fan_limits,
+    check_run,
+    check_start,
+    fan_outputs,
+    plant_rates,
+    thrusts_from_gradient,
+    wrap_angle,
+)
 
 FLEET_COLUMNS = ["t", "agent", *COLUMNS[1:]]
 
@@ -106,7 +120,7 @@ def check_fleet(sources, starts, theta0, alpha, t_final, h, Ca_pair, la_pair, Cr
 def _table(out: np.ndarray, h: float) -> pd.DataFrame:
     steps1, n, _ = out.shape
     flat = out.reshape(steps1 * n, out.shape[2])
-    table = pd.DataFrame(flat, columns=FLEET_COLUMNS)
+    table = pd.DataFrame(flat, columns=FLEET_COLUMNS + (APPLIED if out.shape[2] > len(FLEET_COLUMNS) else []))
     table["t"] = np.repeat(np.arange(steps1) * h, n)
     table["agent"] = np.tile(np.arange(n), steps1)
     table["theta"] = wrap_angle(table["theta"].to_numpy())
@@ -116,7 +130,7 @@ def _table(out: np.ndarray, h: float) -> pd.DataFrame:
 def simulate(sources, starts, theta0, alpha: float, t_final: float, h: float = 0.01, *,
              Ca_pair: float = 0.0, la_pair: float = 1.0, Cr_pair: float, lr_pair: float,
              u0=0.0, v0=0.0, omega0=0.0, robot: Robot = KELLY, own_sources=None,
-             compiled_loop: bool = False) -> pd.DataFrame:
+             compiled_loop: bool = False, fan_limits=IDEAL_FANS, allocation: str = "clip") -> pd.DataFrame:
     """Simulate N Kelly robots, each steered by eqs 20-23 with the others as sources (section 2.2),
     each plant advanced by forward Euler (eqs 29-32) from the states of the same step.
 
@@ -138,6 +152,9 @@ def simulate(sources, starts, theta0, alpha: float, t_final: float, h: float = 0
         Sources each robot alone sees, after the shared ones (its own target, say), as many for each.
     compiled_loop : bool
         Run the numba twin (`varp.kelly.compiled.fleet_record`): the same numbers, bit for bit.
+    fan_limits, allocation
+        Every robot's fans, as `varp.kelly.simulate`'s: the plant sees the thrusts they apply
+        (`fan_outputs`), and a limited run's table adds FR_applied, FL_applied.
 
     Returns
     -------
@@ -156,14 +173,17 @@ def simulate(sources, starts, theta0, alpha: float, t_final: float, h: float = 0
     c = check_fleet(sources, starts, theta0, alpha, t_final, h, Ca_pair, la_pair, Cr_pair, lr_pair,
                     u0, v0, omega0, robot, own_sources)
     n, steps, h, alpha, robot = len(c["starts"]), c["steps"], c["h"], c["alpha"], c["robot"]
+    lo, hi = check_fan_limits(fan_limits)
+    torque_first = check_allocation(allocation)
+    limited = (lo, hi) != IDEAL_FANS or torque_first
     state0 = np.column_stack([c["starts"], c["u0"], c["v0"], c["theta0"], c["omega0"]])
-    out = np.empty((steps + 1, n, len(FLEET_COLUMNS)))
+    out = np.empty((steps + 1, n, len(FLEET_COLUMNS) + (2 if limited else 0)))
     if compiled_loop:
         src = np.array([[compiled.source_row(s) for s in c["sources"] + own] for own in c["own"]]).reshape(n, -1, 6)
         p = c["pair"]
         pair = np.array(slope_columns(p.Ca, p.la, p.Cr, p.lr))   # a zero magnitude pads to (0, 1): no term
         failed = compiled.fleet_record(np.ascontiguousarray(state0), alpha, src, pair,
-                                       compiled.robot_array(robot), h, steps, out)
+                                       compiled.robot_array(robot, (lo, hi), allocation), h, steps, out)
         if failed >= 0:
             raise non_finite_state("kelly.fleet.simulate", int(failed), {"step": int(failed)})
         return _table(out, h)
@@ -182,10 +202,13 @@ def simulate(sources, starts, theta0, alpha: float, t_final: float, h: float = 0
                 gy += py
             cs, sn = math.cos(th), math.sin(th)
             FR, FL = thrusts_from_gradient(gx, gy, cs, sn, alpha)                      # eqs 20-23
-            rates.append(plant_rates(u, v, om, FR, FL, cs, sn, robot.m, robot.mu, robot.J,
+            aR, aL = fan_outputs(FR, FL, lo, hi, torque_first)                          # the fans
+            rates.append(plant_rates(u, v, om, aR, aL, cs, sn, robot.m, robot.mu, robot.J,
                                      robot.psi, robot.r_f))                            # eq 5
             out[k, i, 2:8] = (x, y, u, v, th, om)
-            out[k, i, 8:] = (FR, FL)
+            out[k, i, 8:10] = (FR, FL)
+            if limited:
+                out[k, i, 10:12] = (aR, aL)
         if k == steps:
             break
         states = [tuple(s + h * r for s, r in zip(state, rate)) for state, rate in zip(states, rates)]

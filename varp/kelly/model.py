@@ -54,6 +54,9 @@ COLUMNS = ["t", "x", "y", "u", "v", "theta", "omega", "FR", "FL"]
 APPLIED = ["FR_applied", "FL_applied"]
 #: Fans that give any thrust asked for, the law's assumption and every paper figure's: no limit.
 IDEAL_FANS = (-math.inf, math.inf)
+#: How commanded thrusts become feasible ones: each fan clipped alone, or the turn kept first
+#: (`allocated_thrusts`).
+ALLOCATIONS = ("clip", "torque_first")
 
 
 @dataclass(frozen=True)
@@ -152,6 +155,44 @@ def applied_thrust(F, F_min, F_max):
     return F
 
 
+def allocated_thrusts(FR, FL, F_min, F_max):
+    """The feasible pair nearest to the commanded (F_R, F_L) that keeps the turn first.
+
+    The law asks for a push along the heading, F_R + F_L = alpha + (-grad V).xi, and a turn,
+    F_R - F_L = (-grad V).zeta (eqs 22-23). With fans in [F_min, F_max] not every request can be met.
+    Clipping each fan alone changes both, and can reverse the turn's share when one fan saturates.
+    Here the difference D = F_R - F_L is kept (clipped to the largest turn the fans can make,
+    |D| <= F_max - F_min) and the sum T is then the nearest one that D leaves feasible,
+    2 F_min + |D| <= T <= 2 F_max - |D|: the nearest feasible pair in a norm that weighs the turn
+    infinitely more than the push. Why the turn first: the heading is what points the push at the
+    potential's descent, and a robot that cannot turn cannot steer round an obstacle; a smaller push
+    only makes it slower.
+
+    Plain arithmetic, compiled by the twin. With ideal fans it returns (T + D)/2, (T - D)/2, equal to
+    the commanded pair to rounding only: simulate uses it only when asked (allocation="torque_first").
+
+    >>> allocated_thrusts(0.5, -0.3, 0.0, 4.5)        # a turn of 0.8 N kept, the push raised to feasible
+    (0.8, 0.0)
+    >>> allocated_thrusts(0.5, -0.3, 0.0, 4.5) != (0.5, 0.0)   # clipping alone would turn by 0.5 N only
+    True
+    """
+    T = FR + FL
+    D = FR - FL
+    span = F_max - F_min
+    if D > span:
+        D = span
+    elif D < -span:
+        D = -span
+    a = D if D >= 0.0 else -D
+    T_low = 2.0 * F_min + a
+    T_high = 2.0 * F_max - a
+    if T < T_low:
+        T = T_low
+    elif T > T_high:
+        T = T_high
+    return 0.5 * (T + D), 0.5 * (T - D)
+
+
 def check_fan_limits(fan_limits) -> tuple[float, float]:
     """(F_min, F_max) as floats: two numbers, not nan, F_min <= F_max, and a thrust between them
     (F_min < inf, F_max > -inf); `IDEAL_FANS` is no limit.
@@ -174,6 +215,17 @@ def check_fan_limits(fan_limits) -> tuple[float, float]:
     if lo == math.inf or hi == -math.inf:
         raise ValueError(f"fan_limits must leave the fans some thrust, got {tuple(fan_limits)!r}")
     return lo, hi
+
+
+def check_allocation(allocation) -> bool:
+    """Whether `allocation` (one of ALLOCATIONS) keeps the turn first; else a ValueError.
+
+    >>> check_allocation("clip"), check_allocation("torque_first")
+    (False, True)
+    """
+    if not isinstance(allocation, str) or allocation not in ALLOCATIONS:
+        raise ValueError(f"allocation must be one of {ALLOCATIONS}, got {allocation!r}")
+    return allocation == "torque_first"
 
 
 def plant_rates(u, v, omega, FR, FL, cos_theta, sin_theta, m, mu, J, psi, r_f):
@@ -217,9 +269,22 @@ def fan_thrusts(sources, x: float, y: float, theta: float, alpha: float) -> tupl
     return thrusts_from_gradient(gx, gy, math.cos(theta), math.sin(theta), alpha)
 
 
-def derivatives(terms, alpha: float, robot: Robot, state, fan_limits=IDEAL_FANS):
+def fan_outputs(FR, FL, F_min, F_max, torque_first):
+    """What the fans apply when commanded (F_R, F_L): each clipped to [F_min, F_max]
+    (`applied_thrust`), or, with `torque_first`, the allocation that keeps the turn (`allocated_thrusts`).
+
+    >>> fan_outputs(0.5, -0.3, 0.0, 4.5, False), fan_outputs(0.5, -0.3, 0.0, 4.5, True)
+    ((0.5, 0.0), (0.8, 0.0))
+    """
+    if torque_first:
+        return allocated_thrusts(FR, FL, F_min, F_max)
+    return applied_thrust(FR, F_min, F_max), applied_thrust(FL, F_min, F_max)
+
+
+def derivatives(terms, alpha: float, robot: Robot, state, fan_limits=IDEAL_FANS, torque_first=False):
     """Right-hand side of eq 5 under the VARP law: d/dt (x, y, u, v, theta, Omega), and the commanded
-    F_R, F_L. The plant sees each thrust clipped to `fan_limits` (`applied_thrust`).
+    F_R, F_L. The plant sees the thrusts the fans apply (`fan_outputs`: clipped to `fan_limits`, or
+    allocated turn first).
 
     >>> terms = planar_terms([Source((10.0, 0.0), Ca=4.0, la=5.0)])
     >>> rate, FR, FL = derivatives(terms, 0.2, KELLY, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
@@ -234,9 +299,8 @@ def derivatives(terms, alpha: float, robot: Robot, state, fan_limits=IDEAL_FANS)
     c = math.cos(th)
     s = math.sin(th)
     FR, FL = thrusts_from_gradient(gx, gy, c, s, alpha)
-    lo, hi = fan_limits
-    return plant_rates(u, v, om, applied_thrust(FR, lo, hi), applied_thrust(FL, lo, hi), c, s, robot.m, robot.mu,
-                       robot.J, robot.psi, robot.r_f), FR, FL
+    aR, aL = fan_outputs(FR, FL, fan_limits[0], fan_limits[1], torque_first)
+    return plant_rates(u, v, om, aR, aL, c, s, robot.m, robot.mu, robot.J, robot.psi, robot.r_f), FR, FL
 
 
 def check_start(sources, start) -> tuple[float, float]:
@@ -312,25 +376,26 @@ def check_run(t_final: float, h: float, robot: Robot, method: str = "euler") -> 
     return steps
 
 
-def _euler_step(terms, alpha, robot, state, h, rate, fan_limits=IDEAL_FANS):
+def _euler_step(terms, alpha, robot, state, h, rate, fan_limits=IDEAL_FANS, torque_first=False):
     """Forward Euler (eqs 29-32): state + h * rate, with `rate` evaluated at `state`."""
     return tuple(s + h * r for s, r in zip(state, rate))
 
 
-def _rk4_step(terms, alpha, robot, state, h, rate, fan_limits=IDEAL_FANS):
+def _rk4_step(terms, alpha, robot, state, h, rate, fan_limits=IDEAL_FANS, torque_first=False):
     """Classical fourth-order Runge-Kutta, the thrust law evaluated at every stage (not in the paper:
     the reference against which notebook 05 measures forward Euler's error)."""
     k1 = rate
-    k2 = derivatives(terms, alpha, robot, tuple(s + 0.5 * h * k for s, k in zip(state, k1)), fan_limits)[0]
-    k3 = derivatives(terms, alpha, robot, tuple(s + 0.5 * h * k for s, k in zip(state, k2)), fan_limits)[0]
-    k4 = derivatives(terms, alpha, robot, tuple(s + h * k for s, k in zip(state, k3)), fan_limits)[0]
+    k2 = derivatives(terms, alpha, robot, tuple(s + 0.5 * h * k for s, k in zip(state, k1)), fan_limits, torque_first)[0]
+    k3 = derivatives(terms, alpha, robot, tuple(s + 0.5 * h * k for s, k in zip(state, k2)), fan_limits, torque_first)[0]
+    k4 = derivatives(terms, alpha, robot, tuple(s + h * k for s, k in zip(state, k3)), fan_limits, torque_first)[0]
     return tuple(s + h / 6.0 * (a + 2.0 * b + 2.0 * c + d)
                  for s, a, b, c, d in zip(state, k1, k2, k3, k4))
 
 
 def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: float = 0.01, *,
              u0: float = 0.0, v0: float = 0.0, omega0: float = 0.0,
-             robot: Robot = KELLY, method: str = "euler", fan_limits=IDEAL_FANS) -> pd.DataFrame:
+             robot: Robot = KELLY, method: str = "euler", fan_limits=IDEAL_FANS,
+             allocation: str = "clip") -> pd.DataFrame:
     """Simulate the VARP-controlled Kelly robot by forward Euler (eqs 29-32).
 
     x_{n+1} = x_n + h u_n,  u_{n+1} = u_n + h [-(mu/m) u_n + (F_R + F_L) cos(theta_n) / m]    (29-30)
@@ -364,6 +429,9 @@ def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: flo
         (F_min, F_max) in N: each commanded thrust is clipped to it before the plant (eq 5) sees it
         (`applied_thrust`). The default `IDEAL_FANS` is no limit, the paper's (and the same run bit
         for bit); the Kelly robot's fans only push and stop at 4.5 N: (0, 4.5).
+    allocation : {"clip", "torque_first"}
+        How a request the fans cannot meet becomes one they can: "clip" each fan alone, or
+        "torque_first", the turn kept and the push made feasible (`allocated_thrusts`).
 
     Returns
     -------
@@ -391,7 +459,8 @@ def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: flo
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     step = _euler_step if method == "euler" else _rk4_step
     fan_limits = check_fan_limits(fan_limits)
-    limited = fan_limits != IDEAL_FANS
+    torque_first = check_allocation(allocation)
+    limited = fan_limits != IDEAL_FANS or torque_first
     alpha = positive("alpha", alpha)
     t_final = positive("t_final", t_final)
     h = positive("h", h)
@@ -405,16 +474,15 @@ def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: flo
     out = np.empty((steps + 1, len(columns)))
     lo, hi = fan_limits
     for n in range(steps + 1):
-        rate, FR, FL = derivatives(terms, alpha, robot, state, fan_limits)
+        rate, FR, FL = derivatives(terms, alpha, robot, state, fan_limits, torque_first)
         out[n, 1:7] = state
         out[n, 7] = FR
         out[n, 8] = FL
         if limited:
-            out[n, 9] = applied_thrust(FR, lo, hi)
-            out[n, 10] = applied_thrust(FL, lo, hi)
+            out[n, 9:11] = fan_outputs(FR, FL, lo, hi, torque_first)
         if n == steps:
             break
-        state = step(terms, alpha, robot, state, h, rate, fan_limits)
+        state = step(terms, alpha, robot, state, h, rate, fan_limits, torque_first)
         if not math.isfinite(sum(state)):
             raise non_finite_state("kelly.simulate", n + 1, dict(zip(COLUMNS[1:7], state)))
     out[:, 0] = np.arange(steps + 1) * h

@@ -19,7 +19,7 @@ from ..checks import nonnegative
 from ..paths import DATA
 from ..potentials import OBSTACLE_COLUMNS, TARGET_COLUMNS, Source
 from ..tables import pick, read_table, spread, with_overrides
-from . import model
+from . import model, sensing
 
 KELLY_TABLE = DATA / "kelly_experiments.csv"
 
@@ -69,6 +69,8 @@ class KellySetup:
     overrides: dict = field(default_factory=dict)
     method: str = "euler"
     fan_limits: tuple = model.IDEAL_FANS      # (F_min, F_max), N: `model.simulate`'s; ideal fans by default
+    allocation: str = "clip"                  # how the fans meet a request they cannot: `model.ALLOCATIONS`
+    camera: object = None                     # a `sensing.Camera` the law sees the robot through, or None
 
     @property
     def sources(self) -> tuple:
@@ -86,9 +88,15 @@ class KellySetup:
         >>> run.shape, round(float(run["x"].iloc[-1]), 6), round(float(run["y"].iloc[-1]), 6)
         ((101, 9), 0.011606, 0.012018)
         """
+        if self.camera is not None:
+            if self.method != "euler":
+                raise ValueError(f"a run seen through a camera is stepped by forward Euler only, got method {self.method!r}")
+            return sensing.simulate(self.sources, self.start, self.theta0, self.alpha, self.t_final, self.h,
+                                    camera=self.camera, u0=self.u0, v0=self.v0, omega0=self.omega0, robot=self.robot,
+                                    fan_limits=self.fan_limits, allocation=self.allocation)
         return model.simulate(self.sources, self.start, self.theta0, self.alpha, self.t_final, self.h,
                               u0=self.u0, v0=self.v0, omega0=self.omega0, robot=self.robot,
-                              method=self.method, fan_limits=self.fan_limits)
+                              method=self.method, fan_limits=self.fan_limits, allocation=self.allocation)
 
 
 def kelly_rows(path=KELLY_TABLE) -> dict:

@@ -109,12 +109,12 @@ def kelly_rates(setup):
     rtol 1e-13 takes some 10^5 evaluations.
     """
     src = np.array([kelly_compiled.source_row(s) for s in setup.sources], dtype=float)
-    m, mu, J, psi, r_f, lo, hi = kelly_compiled.robot_array(setup.robot, setup.fan_limits)
+    m, mu, J, psi, r_f, lo, hi, tf = kelly_compiled.robot_array(setup.robot, setup.fan_limits, setup.allocation)
     alpha = float(setup.alpha)
     stage = kelly_compiled.kelly_stage
 
     def rhs(t, y):
-        return stage(src, alpha, m, mu, J, psi, r_f, lo, hi, y[0], y[1], y[2], y[3], y[4], y[5])[:6]
+        return stage(src, alpha, m, mu, J, psi, r_f, lo, hi, tf != 0.0, y[0], y[1], y[2], y[3], y[4], y[5])[:6]
 
     return rhs
 
