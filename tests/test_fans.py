@@ -15,41 +15,46 @@ from varp.kelly.sensing import Camera
 from varp.kelly.setups import kelly_setup
 
 
-def reference_run(setup, fan_limits=(-math.inf, math.inf)):
-    """Eqs 7, 20-23, 5 and 29-32 written out: the gradient of eq 4's exponentials, the thrust law, each
-    thrust clipped to [F_min, F_max], the plant, forward Euler. Rows: x y u v theta omega FR FL aR aL."""
+def reference_law(setup, x, y, th, fan_limits):
+    """Eqs 7 and 20-23 written out at (x, y, theta): the gradient of eq 4's exponentials, the thrust
+    law, and each thrust clipped to [F_min, F_max]: (FR, FL, aR, aL)."""
     lo, hi = fan_limits
-    rb = setup.robot
-    terms = []
-    for s in setup.sources:
-        terms.append((s.position, (s.Ca / s.la if s.Ca else 0.0, s.la if s.Ca else 1.0,
-                                   -s.Cr / s.lr if s.Cr else 0.0, s.lr if s.Cr else 1.0)))
-    x, y = setup.start
-    u, v, th, om = setup.u0, setup.v0, setup.theta0, setup.omega0
+    gx = gy = 0.0
+    for src in setup.sources:
+        ka, la = (src.Ca / src.la, src.la) if src.Ca else (0.0, 1.0)
+        kr, lr = (-src.Cr / src.lr, src.lr) if src.Cr else (0.0, 1.0)
+        dx, dy = x - src.position[0], y - src.position[1]
+        d = math.sqrt(dx * dx + dy * dy)
+        if d == 0.0:
+            continue
+        f = (ka * math.exp(-d / la) + kr * math.exp(-d / lr)) / d            # dV/dd / d (eq 7)
+        gx += f * dx
+        gy += f * dy
+    c, s = math.cos(th), math.sin(th)
+    F1, F2 = -0.5 * gx, -0.5 * gy                                             # eqs 20-21
+    FR = 0.5 * setup.alpha + (c - s) * F1 + (s + c) * F2                      # eq 22
+    FL = 0.5 * setup.alpha + (c + s) * F1 + (s - c) * F2                      # eq 23
+    return FR, FL, min(max(FR, lo), hi), min(max(FL, lo), hi)                 # the fans' limits
+
+
+def reference_step(setup, x, y, u, v, th, om, aR, aL):
+    """Eq 5 under the applied thrusts, one forward Euler step (eqs 29-32)."""
+    rb, h = setup.robot, setup.h
+    push = aR + aL
+    du = (-rb.mu * u + push * math.cos(th)) / rb.m
+    dv = (-rb.mu * v + push * math.sin(th)) / rb.m
+    dom = (-rb.psi * om + (aR - aL) * rb.r_f) / rb.J
+    return x + h * u, y + h * v, u + h * du, v + h * dv, th + h * om, om + h * dom
+
+
+def reference_run(setup, fan_limits=(-math.inf, math.inf)):
+    """The law at every step, the plant moved by it: rows x y u v theta omega FR FL aR aL."""
+    z = (*setup.start, setup.u0, setup.v0, setup.theta0, setup.omega0)
     rows = []
-    steps = round(setup.t_final / setup.h)
-    for n in range(steps + 1):
-        gx = gy = 0.0
-        for (qx, qy), (ka, la, kr, lr) in terms:
-            dx, dy = x - qx, y - qy
-            d = math.sqrt(dx * dx + dy * dy)
-            if d == 0.0:
-                continue
-            f = (ka * math.exp(-d / la) + kr * math.exp(-d / lr)) / d        # dV/dd / d (eq 7)
-            gx += f * dx
-            gy += f * dy
-        c, s = math.cos(th), math.sin(th)
-        F1, F2 = -0.5 * gx, -0.5 * gy                                         # eqs 20-21
-        FR = 0.5 * setup.alpha + (c - s) * F1 + (s + c) * F2                  # eq 22
-        FL = 0.5 * setup.alpha + (c + s) * F1 + (s - c) * F2                  # eq 23
-        aR, aL = min(max(FR, lo), hi), min(max(FL, lo), hi)                   # the fans' limits
-        rows.append((x, y, u, v, th, om, FR, FL, aR, aL))
-        push = aR + aL                                                        # eq 5
-        du = (-rb.mu * u + push * c) / rb.m
-        dv = (-rb.mu * v + push * s) / rb.m
-        dom = (-rb.psi * om + (aR - aL) * rb.r_f) / rb.J
-        x, y, u, v, th, om = x + setup.h * u, y + setup.h * v, u + setup.h * du, v + setup.h * dv, \
-            th + setup.h * om, om + setup.h * dom                             # eqs 29-32
+    for _ in range(round(setup.t_final / setup.h) + 1):
+        thrusts = reference_law(setup, z[0], z[1], z[4], fan_limits)
+        rows.append(z + thrusts)
+        z = reference_step(setup, *z, *thrusts[2:])
     return np.array(rows)
 
 
@@ -150,39 +155,21 @@ def test_a_torque_first_run_is_the_equations_with_the_allocation_and_the_twin_bi
 
 
 def reference_camera_run(setup, camera):
-    """The sampled loop from its definition: at every frame k (every P steps) the law of eqs 7, 20-23
-    sees the state of L steps before plus frame k's noise, its thrusts are held (and clipped) until the
-    next frame, and eq 5 moves the true state by forward Euler."""
-    lo, hi = setup.fan_limits
-    rb, h = setup.robot, setup.h
-    steps = round(setup.t_final / h)
-    P, L, noise = camera.plan(steps, h)
-    x, y = setup.start
-    u, v, th, om = setup.u0, setup.v0, setup.theta0, setup.omega0
-    history = [(x, y, th)]
+    """The sampled loop from its definition: at every frame k (every P steps) the law sees the state of
+    L steps before plus frame k's noise, its thrusts are held (and clipped) until the next frame, and
+    eq 5 moves the true state by forward Euler."""
+    steps = round(setup.t_final / setup.h)
+    P, L, noise = camera.plan(steps, setup.h)
+    z = (*setup.start, setup.u0, setup.v0, setup.theta0, setup.omega0)
+    history = [z]
     rows = []
     for n in range(steps + 1):
         if n % P == 0:
-            xs, ys, ts = history[max(0, n - L)]
-            e = noise[n // P]
-            xs, ys, ts = xs + e[0], ys + e[1], ts + e[2]
-            gx = gy = 0.0
-            for src in setup.sources:
-                dx, dy = xs - src.position[0], ys - src.position[1]
-                d = math.sqrt(dx * dx + dy * dy)
-                slope = (src.Ca / src.la) * math.exp(-d / src.la) - (src.Cr / src.lr if src.Cr else 0.0) * math.exp(-d / src.lr)
-                gx, gy = gx + slope / d * dx, gy + slope / d * dy
-            c, s = math.cos(ts), math.sin(ts)
-            F1, F2 = -0.5 * gx, -0.5 * gy
-            FR = 0.5 * setup.alpha + (c - s) * F1 + (s + c) * F2
-            FL = 0.5 * setup.alpha + (c + s) * F1 + (s - c) * F2
-            aR, aL = min(max(FR, lo), hi), min(max(FL, lo), hi)
-        rows.append((x, y, u, v, th, om, FR, FL, aR, aL))
-        c, s = math.cos(th), math.sin(th)
-        du, dv = (-rb.mu * u + (aR + aL) * c) / rb.m, (-rb.mu * v + (aR + aL) * s) / rb.m
-        dom = (-rb.psi * om + (aR - aL) * rb.r_f) / rb.J
-        x, y, u, v, th, om = x + h * u, y + h * v, u + h * du, v + h * dv, th + h * om, om + h * dom
-        history.append((x, y, th))
+            seen, e = history[max(0, n - L)], noise[n // P]
+            thrusts = reference_law(setup, seen[0] + e[0], seen[1] + e[1], seen[4] + e[2], setup.fan_limits)
+        rows.append(z + thrusts)
+        z = reference_step(setup, *z, *thrusts[2:])
+        history.append(z)
     return np.array(rows)
 
 

@@ -185,10 +185,10 @@ def test_the_numba_cache_is_keyed_on_every_file_the_compiled_loops_compile_from(
             continue
         tree = ast.parse(text)
         imported = {}                      # local name -> the varp module it comes from
+        folder = path.parent.relative_to(ROOT / "varp").parts
         for node in tree.body:
             if isinstance(node, ast.ImportFrom) and node.level:
-                base = path.parent.relative_to(ROOT / "varp").parts[:len(path.parent.relative_to(ROOT / "varp").parts)
-                                                                    - (node.level - 1)]
+                base = folder[:len(folder) - (node.level - 1)]
                 target = "/".join(base + tuple((node.module or "").split("."))).strip("/")
                 for a in node.names:
                     module = f"{target}/{a.name}".strip("/") if not node.module else target

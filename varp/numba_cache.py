@@ -19,7 +19,7 @@ import os
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+from .paths import ROOT
 #: The files (under varp/) whose code the compiled loops of other files compile in
 #: (tests/test_layout.py checks the list against the compiled modules' imports).
 COMPILED_FROM = ("potentials.py", "batch.py", "kelly/model.py", "manifolds/compiled.py")

@@ -37,7 +37,7 @@ from numba import njit
 from .. import batch as B
 from ..checks import non_finite_state, positive
 from ..potentials import check_sources, exponential_only, slope, slope_columns
-from . import model
+from . import model, sensing
 from .setups import KellySetup
 
 # The thrust law and the plant are written once, in varp.kelly.model, and the slope of the potential
@@ -86,17 +86,22 @@ def _kelly_field(src, x, y):
 
 
 @njit(cache=True, nogil=True)
+def _fans(FR, FL, lo, hi, tf):
+    """The thrusts the fans apply (`model.fan_outputs`): each clipped to [lo, hi], or allocated turn
+    first if `tf` (the model's `applied_thrust` and `allocated_thrusts`, compiled)."""
+    if tf:
+        return _allocated(FR, FL, lo, hi)
+    return _applied(FR, lo, hi), _applied(FL, lo, hi)
+
+
+@njit(cache=True, nogil=True)
 def _kelly_rates(gx, gy, alpha, m, mu, J, psi, r_f, lo, hi, tf, u, v, th, om):
     """d/dt (x, y, u, v, theta, Omega) of eq 5 under the law of eqs 20-23, the commanded F_R, F_L and
     the applied ones (`model.fan_outputs`: clipped to [lo, hi], or allocated turn first if `tf`)."""
     c = math.cos(th)
     s = math.sin(th)
     FR, FL = _thrusts(gx, gy, c, s, alpha)                   # eqs 20-23, varp.kelly.model's code
-    if tf:
-        aR, aL = _allocated(FR, FL, lo, hi)                  # varp.kelly.model's code
-    else:
-        aR = _applied(FR, lo, hi)
-        aL = _applied(FL, lo, hi)
+    aR, aL = _fans(FR, FL, lo, hi, tf)
     r = _plant(u, v, om, aR, aL, c, s, m, mu, J, psi, r_f)   # eq 5, varp.kelly.model's code
     return r[0], r[1], r[2], r[3], r[4], r[5], FR, FL, aR, aL
 
@@ -232,11 +237,7 @@ def _kelly_record_camera(state0, alpha, src, robot, h, steps, period, delay, noi
             g = _kelly_field(src0, seen[head, 0] + noise[k, 0], seen[head, 1] + noise[k, 1])
             th_seen = seen[head, 2] + noise[k, 2]
             FR, FL = _thrusts(g[0], g[1], math.cos(th_seen), math.sin(th_seen), a)
-            if tf:
-                aR, aL = _allocated(FR, FL, lo, hi)
-            else:
-                aR = _applied(FR, lo, hi)
-                aL = _applied(FL, lo, hi)
+            aR, aL = _fans(FR, FL, lo, hi, tf)
         out[n, 0] = n * h
         out[n, 1], out[n, 2], out[n, 3], out[n, 4], out[n, 5], out[n, 6] = x, y, u, v, th, om
         out[n, 7], out[n, 8], out[n, 9], out[n, 10] = FR, FL, aR, aL
@@ -444,8 +445,7 @@ def trajectory(setup):
     steps = model.check_run(setup.t_final, setup.h, setup.robot, setup.method)
     state0, alpha, src, robot = _kelly_arrays(setup, {}, 1)
     if setup.camera is not None:                   # the law sees the robot through a camera
-        if setup.method != "euler":
-            raise ValueError(f"a run seen through a camera is stepped by forward Euler only, got method {setup.method!r}")
+        sensing.check_method(setup.method)
         period, delay, noise = setup.camera.plan(steps, setup.h)
         out = np.empty((steps + 1, len(model.COLUMNS) + 2))
         failed = _kelly_record_camera(state0, alpha, src, robot, float(setup.h), steps, period, delay, noise, out)
@@ -453,8 +453,7 @@ def trajectory(setup):
             raise non_finite_state("kelly.compiled.trajectory", int(failed), {"step": int(failed)})
         out[:, 5] = model.wrap_angle(out[:, 5])
         return pd.DataFrame(out, columns=model.COLUMNS + model.APPLIED)
-    limited = tuple(setup.fan_limits) != model.IDEAL_FANS or setup.allocation != "clip"
-    columns = model.COLUMNS + (model.APPLIED if limited else [])
+    columns = model.run_columns(setup.fan_limits, setup.allocation)
     out = np.empty((steps + 1, len(columns)))
     failed = _kelly_record(state0, alpha, src, robot, float(setup.h), steps, setup.method == "rk4", out)
     if failed >= 0:

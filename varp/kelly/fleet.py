@@ -46,6 +46,7 @@ from .model import (
     check_start,
     fan_outputs,
     plant_rates,
+    run_columns,
     thrusts_from_gradient,
     wrap_angle,
 )
@@ -175,7 +176,7 @@ def simulate(sources, starts, theta0, alpha: float, t_final: float, h: float = 0
     n, steps, h, alpha, robot = len(c["starts"]), c["steps"], c["h"], c["alpha"], c["robot"]
     lo, hi = check_fan_limits(fan_limits)
     torque_first = check_allocation(allocation)
-    limited = (lo, hi) != IDEAL_FANS or torque_first
+    limited = len(run_columns(fan_limits, allocation)) > len(COLUMNS)
     state0 = np.column_stack([c["starts"], c["u0"], c["v0"], c["theta0"], c["omega0"]])
     out = np.empty((steps + 1, n, len(FLEET_COLUMNS) + (2 if limited else 0)))
     if compiled_loop:

@@ -168,8 +168,8 @@ def allocated_thrusts(FR, FL, F_min, F_max):
     potential's descent, and a robot that cannot turn cannot steer round an obstacle; a smaller push
     only makes it slower.
 
-    Plain arithmetic, compiled by the twin. With ideal fans it returns (T + D)/2, (T - D)/2, equal to
-    the commanded pair to rounding only: simulate uses it only when asked (allocation="torque_first").
+    Plain arithmetic, compiled by the twin. With ideal fans it gives the commanded pair to rounding
+    only, so simulate uses it only when asked (allocation="torque_first").
 
     >>> allocated_thrusts(0.5, -0.3, 0.0, 4.5)        # a turn of 0.8 N kept, the push raised to feasible
     (0.8, 0.0)
@@ -215,6 +215,17 @@ def check_fan_limits(fan_limits) -> tuple[float, float]:
     if lo == math.inf or hi == -math.inf:
         raise ValueError(f"fan_limits must leave the fans some thrust, got {tuple(fan_limits)!r}")
     return lo, hi
+
+
+def run_columns(fan_limits, allocation) -> list:
+    """A run's table columns: COLUMNS, and APPLIED where the fans change the run (limits other than
+    IDEAL_FANS, or the turn-first allocation).
+
+    >>> run_columns(IDEAL_FANS, "clip") == COLUMNS, run_columns((0.0, 4.5), "clip")[-2:]
+    (True, ['FR_applied', 'FL_applied'])
+    """
+    limited = check_fan_limits(fan_limits) != IDEAL_FANS or check_allocation(allocation)
+    return COLUMNS + APPLIED if limited else list(COLUMNS)
 
 
 def check_allocation(allocation) -> bool:
@@ -282,17 +293,17 @@ def fan_outputs(FR, FL, F_min, F_max, torque_first):
 
 
 def derivatives(terms, alpha: float, robot: Robot, state, fan_limits=IDEAL_FANS, torque_first=False):
-    """Right-hand side of eq 5 under the VARP law: d/dt (x, y, u, v, theta, Omega), and the commanded
-    F_R, F_L. The plant sees the thrusts the fans apply (`fan_outputs`: clipped to `fan_limits`, or
-    allocated turn first).
+    """Right-hand side of eq 5 under the VARP law: d/dt (x, y, u, v, theta, Omega), the commanded
+    F_R, F_L, and the thrusts the fans apply, which the plant sees (`fan_outputs`: clipped to
+    `fan_limits`, or allocated turn first).
 
     >>> terms = planar_terms([Source((10.0, 0.0), Ca=4.0, la=5.0)])
-    >>> rate, FR, FL = derivatives(terms, 0.2, KELLY, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    >>> rate, FR, FL, _, _ = derivatives(terms, 0.2, KELLY, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
     >>> [round(r, 6) for r in rate], round(FR, 6), round(FL, 6)     # at rest, pushed straight ahead
     ([0.0, 0.0, 0.059858, 0.0, 0.0, 0.0], 0.154134, 0.154134)
-    >>> rate, FR, FL = derivatives(terms, 0.2, KELLY, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (0.0, 0.1))
-    >>> round(rate[2], 6), round(FR, 6)                  # commanded 0.154 N, applied 0.1 N per fan
-    (0.038835, 0.154134)
+    >>> rate, FR, FL, aR, aL = derivatives(terms, 0.2, KELLY, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), (0.0, 0.1))
+    >>> round(rate[2], 6), round(FR, 6), aR              # commanded 0.154 N, applied 0.1 N per fan
+    (0.038835, 0.154134, 0.1)
     """
     x, y, u, v, th, om = state
     gx, gy = planar_gradient(terms, x, y)
@@ -300,7 +311,7 @@ def derivatives(terms, alpha: float, robot: Robot, state, fan_limits=IDEAL_FANS,
     s = math.sin(th)
     FR, FL = thrusts_from_gradient(gx, gy, c, s, alpha)
     aR, aL = fan_outputs(FR, FL, fan_limits[0], fan_limits[1], torque_first)
-    return plant_rates(u, v, om, aR, aL, c, s, robot.m, robot.mu, robot.J, robot.psi, robot.r_f), FR, FL
+    return plant_rates(u, v, om, aR, aL, c, s, robot.m, robot.mu, robot.J, robot.psi, robot.r_f), FR, FL, aR, aL
 
 
 def check_start(sources, start) -> tuple[float, float]:
@@ -460,7 +471,7 @@ def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: flo
     step = _euler_step if method == "euler" else _rk4_step
     fan_limits = check_fan_limits(fan_limits)
     torque_first = check_allocation(allocation)
-    limited = fan_limits != IDEAL_FANS or torque_first
+    columns = run_columns(fan_limits, allocation)
     alpha = positive("alpha", alpha)
     t_final = positive("t_final", t_final)
     h = positive("h", h)
@@ -470,16 +481,14 @@ def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: flo
              theta0, finite_real("omega0", omega0))
     terms = planar_terms(sources)
 
-    columns = COLUMNS + APPLIED if limited else COLUMNS
     out = np.empty((steps + 1, len(columns)))
-    lo, hi = fan_limits
     for n in range(steps + 1):
-        rate, FR, FL = derivatives(terms, alpha, robot, state, fan_limits, torque_first)
+        rate, FR, FL, aR, aL = derivatives(terms, alpha, robot, state, fan_limits, torque_first)
         out[n, 1:7] = state
         out[n, 7] = FR
         out[n, 8] = FL
-        if limited:
-            out[n, 9:11] = fan_outputs(FR, FL, lo, hi, torque_first)
+        if len(columns) > len(COLUMNS):
+            out[n, 9:11] = (aR, aL)
         if n == steps:
             break
         state = step(terms, alpha, robot, state, h, rate, fan_limits, torque_first)

@@ -85,6 +85,19 @@ class Camera:
         return P, L, noise
 
 
+def check_method(method) -> None:
+    """Refuse a scheme other than forward Euler for a run seen through a camera (its loop holds the
+    thrusts between frames, which a Runge-Kutta stage would not).
+
+    >>> check_method("rk4")
+    Traceback (most recent call last):
+    ...
+    ValueError: a run seen through a camera is stepped by forward Euler only, got method 'rk4'
+    """
+    if method != "euler":
+        raise ValueError(f"a run seen through a camera is stepped by forward Euler only, got method {method!r}")
+
+
 def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: float = 0.01, *, camera: Camera,
              u0: float = 0.0, v0: float = 0.0, omega0: float = 0.0, robot=model.KELLY,
              fan_limits=model.IDEAL_FANS, allocation: str = "clip") -> pd.DataFrame:

@@ -89,8 +89,7 @@ class KellySetup:
         ((101, 9), 0.011606, 0.012018)
         """
         if self.camera is not None:
-            if self.method != "euler":
-                raise ValueError(f"a run seen through a camera is stepped by forward Euler only, got method {self.method!r}")
+            sensing.check_method(self.method)
             return sensing.simulate(self.sources, self.start, self.theta0, self.alpha, self.t_final, self.h,
                                     camera=self.camera, u0=self.u0, v0=self.v0, omega0=self.omega0, robot=self.robot,
                                     fan_limits=self.fan_limits, allocation=self.allocation)

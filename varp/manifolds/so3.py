@@ -175,6 +175,13 @@ def _angle_axis_one(m: list):
     return t, np.array([st * u[0], st * u[1], st * u[2]])
 
 
+def _transported(R, w, v):
+    """P^{R->Q}(V) = R E (R^T V) E, E = expm(w/2), with w = log(R^T Q) as a rotation vector."""
+    E = expm_so3(0.5 * w)
+    W = hat(vee(_T(R) @ _mat(v)))       # R^T V, its rounding off the skew matrices dropped
+    return _flat(R @ E @ W @ E)
+
+
 def _is_rotation(r: list, tol: float) -> bool:
     """Whether the 9 floats r (R row-major) pass `SO3`'s point check: max |R^T R - I| <= tol and
     |det R - 1| <= tol. Plain float arithmetic: a step loop checks one point many times per step,
@@ -296,8 +303,9 @@ class SO3(Manifold):
         return v
 
     def _refuse_cut_locus(self, verb: str, x, y):
-        """Refuse a pair at the cut locus, angle t of R^T Q > pi - cut_tol, naming the points."""
-        t = self.dist_kernel(x, y)
+        """(t, w) of R^T Q (`angle_axis`), refusing a pair at the cut locus, t > pi - cut_tol, naming
+        the points; the face then hands w to its kernel's formula."""
+        t, w = angle_axis(_T(_mat(x)) @ _mat(y))
         near = np.pi - t
         if (near < self.cut_tol).any():
             i = np.unravel_index(int(np.argmin(near)), near.shape) if near.ndim else ()
@@ -306,6 +314,7 @@ class SO3(Manifold):
             raise ValueError(f"{self!r}.{verb} is undefined at the cut locus: x = {xi.tolist()!r} and "
                              f"y = {yi.tolist()!r} differ by a rotation of {float(t[i])!r} rad, within "
                              f"{self.cut_tol:g} of pi, so the geodesic joining them is not unique")
+        return t, w
 
     # ---- the metric ------------------------------------------------------------------------------
     def inner(self, x, u, v):
@@ -354,8 +363,8 @@ class SO3(Manifold):
         """
         x = self._on("log", "x", x)
         y = self._on("log", "y", y)
-        self._refuse_cut_locus("log", x, y)
-        return self.log_kernel(x, y)
+        _, w = self._refuse_cut_locus("log", x, y)
+        return _flat(_mat(x) @ hat(w))
 
     def dist(self, x, y):
         """d(R, Q) = angle of R^T Q = atan2(|vee(R^T Q)|, (tr(R^T Q) - 1)/2) in [0, pi] (eq 33).
@@ -383,8 +392,8 @@ class SO3(Manifold):
         x = self._on("transport", "x", x)
         y = self._on("transport", "y", y)
         v = self._tangent_at("transport", "v", x, v)
-        self._refuse_cut_locus("transport", x, y)
-        return self.transport_kernel(x, y, v)
+        _, w = self._refuse_cut_locus("transport", x, y)
+        return _transported(_mat(x), w, v)
 
     # ---- the kernels: the same formulas unchecked, points and vectors (..., 9) broadcast -----------
     def exp_kernel(self, x, v):
@@ -403,7 +412,7 @@ class SO3(Manifold):
         [0.0, 0.3, 0.4]
         """
         _, w = angle_axis(_T(_mat(x)) @ _mat(y))
-        return _flat(_mat(x) @ hat(w))
+        return _flat(_mat(x) @ hat(w))          # the face: the same, w from its cut-locus check
 
     def dist_kernel(self, x, y):
         """d(R, Q) = the angle of R^T Q in [0, pi] (eq 33), unchecked: x, y (..., 9); shape (...).
@@ -423,9 +432,7 @@ class SO3(Manifold):
         """
         R = _mat(x)
         _, w = angle_axis(_T(R) @ _mat(y))
-        E = expm_so3(0.5 * w)
-        W = hat(vee(_T(R) @ _mat(v)))       # R^T V, its rounding off the skew matrices dropped
-        return _flat(R @ E @ W @ E)
+        return _transported(R, w, v)
 
     def project(self, x, w):
         """R skew(R^T Z), skew(M) = (M - M^T)/2: the orthogonal projection of Z onto T_R SO(3).

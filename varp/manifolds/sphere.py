@@ -138,8 +138,9 @@ class Sphere(Manifold):
         """log_x(y) = d(x, y) / sin d(x, y) (I - x x^T) y (eq 53); x, y on the sphere, not antipodal."""
         x = self._on("log", "x", x)
         y = self._on("log", "y", y)
-        self._refuse_antipodal("log", x, y, ambient_norm(y + x))
-        return self.log_kernel(x, y)
+        s = ambient_norm(y + x)
+        self._refuse_antipodal("log", x, y, s)
+        return self._log(x, y, s)
 
     def transport(self, x, y, v):
         """P^{x->y}(v) = [I - (y + x) y^T / (1 + x^T y)] v (eq 53); x, y must not be antipodal."""
@@ -184,10 +185,15 @@ class Sphere(Manifold):
         >>> Sphere(2).log_kernel(np.array([1.0, 0.0, 0.0]), np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])).round(6).tolist()
         [[0.0, 1.570796, 0.0], [0.0, 0.0, 0.0]]
         """
+        return self._log(x, y, ambient_norm(y + x))
+
+    @staticmethod
+    def _log(x, y, s):
+        """`log_kernel` given s = |y + x| (which the face has computed for its antipodal check)."""
         diff = y - x
         w = diff - ambient_dot(x, diff) * x   # (I - x x^T) y = (I - x x^T)(y - x) for |x| = 1, no cancellation
         nw = ambient_norm(w)
-        d = 2.0 * np.arctan2(ambient_norm(diff), ambient_norm(y + x))
+        d = 2.0 * np.arctan2(ambient_norm(diff), s)
         return np.where(nw > 0.0, d / np.where(nw > 0.0, nw, 1.0), 0.0) * w
 
     def transport_kernel(self, x, y, v):
