@@ -137,10 +137,21 @@ LIE_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp
 LIE_NB := notebooks/09_lie_groups_and_energy.ipynb
 LIE_FIGS := $(call manifest_pngs,lie)
 
+# Notebook 10 (the robot as built) makes its figures and data/robot_support.csv in one run: make figures
+# draws the unstated values 50 times per machine and maps Fig 3 on 24 x 24 points (the committed notebook
+# 4 draws and 8 x 8, and checks its verdicts at our values against the committed table).
+ROBOT_SRC := $(CORE_SRC) $(wildcard varp/kelly/*.py varp/manifolds/*.py varp/mvarp/*.py varp/fleets/*.py \
+             varp/swarm/*.py varp/studies/*.py) data/kelly_experiments.csv data/kelly_claims.csv data/unstated_priors.csv \
+             data/robot_experiments.csv data/robot_claims.csv $(wildcard data/fleet_*.csv)
+ROBOT_NB := notebooks/10_robot_as_built.ipynb
+ROBOT_FIGS := $(call manifest_pngs,robot)
+ROBOT_DATA := data/robot_support.csv
+ROBOT_PARAMS := -p draws 50 -p map_points 24 -p write_dir ../build/staging/robot
+
 # Longest first, so that `make -j2` keeps both cores busy to the end (benchmarks/build.py measures
 # each batch; docs/developers.md, "How make figures works": support 140 s, swarm 105, maps 45, fleets 38,
 # each Kelly batch 33, numerics 21, lie 11, each sphere batch 10; fresh clone, 2026-12-21).
-FIGURES := $(SUPPORT_FIGS) $(SWARM_FIGS) $(MAPS_FIGS) $(FLEET_FIGS) $(KELLY_FIGS) $(NUMERICS_FIGS) $(LIE_FIGS) $(SPHERE_FIGS)
+FIGURES := $(SUPPORT_FIGS) $(SWARM_FIGS) $(MAPS_FIGS) $(ROBOT_FIGS) $(FLEET_FIGS) $(KELLY_FIGS) $(NUMERICS_FIGS) $(LIE_FIGS) $(SPHERE_FIGS)
 # One `make figures` at a time in a tree: a second one, started while the first runs, stops at once
 # with a clear message instead of racing it for the same staging folders.
 FIGURES_LOCK := build/.figures.lock
@@ -158,7 +169,7 @@ all-figures: $(FIGURES)
 # a whole file, so make must never delete one: without this, an interrupted or failed grouped recipe
 # (&:) has GNU make delete the committed files of its group (.DELETE_ON_ERROR, make 4.3), tables in
 # data/ included.
-.PRECIOUS: $(FIGURES) $(SUPPORT_DATA)
+.PRECIOUS: $(FIGURES) $(SUPPORT_DATA) $(ROBOT_DATA)
 
 # `make batches`: one line per batch of make figures, its name, its notebook and the files it makes
 # (tests/test_build.py interrupts each one; each batch's recipe is below).
@@ -173,6 +184,7 @@ batches:
 	@echo "fleets $(FLEET_NB) $(FLEET_FIGS)"
 	@echo "lie $(LIE_NB) $(LIE_FIGS)"
 	@echo "maps $(MAPS_NB) $(MAPS_FIGS)"
+	@echo "robot $(ROBOT_NB) $(ROBOT_FIGS) $(ROBOT_DATA)"
 
 # make figures' notebook runs draw no inline copies of their figures: a kernel configured with no
 # figure formats shows a figure as its one-line text, instead of drawing it once more (twice, with
@@ -289,6 +301,9 @@ $(SUPPORT_FIGS) $(SUPPORT_DATA) &: $(SUPPORT_NB) $(SUPPORT_SRC) | $(RUNNER)
 
 $(FLEET_FIGS) &: $(FLEET_NB) $(FLEET_SRC) | $(RUNNER)
 	$(call run_group,fleets,$(FLEET_NB),$(FLEET_FIGS),-p support_draws 30)
+
+$(ROBOT_FIGS) $(ROBOT_DATA) &: $(ROBOT_NB) $(ROBOT_SRC) | $(RUNNER)
+	$(call run_group,robot,$(ROBOT_NB),$(ROBOT_FIGS),$(ROBOT_PARAMS),$(ROBOT_DATA))
 
 $(LIE_FIGS) &: $(LIE_NB) $(LIE_SRC) | $(RUNNER)
 	$(call run_group,lie,$(LIE_NB),$(LIE_FIGS))

@@ -85,7 +85,8 @@ def project_copy(tmp_path):
     subprocess.run(["make", "--no-print-directory", "build/params/kelly/.split", "build/params/sphere/.split"],
                    cwd=dst, env=env, check=True, capture_output=True)
     now = time.time()   # after every copied file's time and the split's
-    for made in [*(dst / "figures").iterdir(), dst / "data" / "claim_support.csv", dst / "data" / "claim_robustness.csv"]:
+    for made in [*(dst / "figures").iterdir(), *(dst / "data" / n for n in ("claim_support.csv", "claim_robustness.csv",
+                                                                       "robot_support.csv"))]:
         os.utime(made, (now, now))   # what make figures makes, support's tables included
     return dst, env
 
@@ -224,7 +225,7 @@ def test_the_batches_make_every_figure_once():
     committed = {str(p.relative_to(ROOT)) for p in (ROOT / "figures").iterdir()}
     assert {f for f in made if f.startswith("figures/")} == committed
     assert {f for f in made if f.startswith("data/")} == {"data/claim_support.csv", "data/claim_drivers.csv",
-                                                          "data/claim_robustness.csv"}
+                                                          "data/claim_robustness.csv", "data/robot_support.csv"}
 
 
 # Ctrl-C for every batch; a SIGTERM (what a CI runner's cancel sends) for one batch of each kind.

@@ -24,7 +24,7 @@ TABLES = {"kelly": DATA / "kelly_claims.csv", "sphere": DATA / "sphere_claims.cs
           "energy": DATA / "energy_claims.csv"}
 #: Tables whose model is also another table's (read with that model's kinds).
 MORE_TABLES = [("kelly", DATA / "corridor_claims.csv"), ("numerics", DATA / "numerics_claims.csv"),
-               ("profile", DATA / "profile_claims.csv")]
+               ("profile", DATA / "profile_claims.csv"), ("kelly", DATA / "robot_claims.csv")]
 ALL_TABLES = [*TABLES.items(), *MORE_TABLES]
 
 

@@ -124,7 +124,7 @@ def test_a_draw_judged_on_the_metrics_read_is_judged_as_on_all(model):
     values = S.draw_values(priors, 3)
     lazy, eager = {}, {}
     for e, names in needed.items():
-        setup = build(e, scene(rows[e], S._applying(priors, values, e), e), rows=rows)
+        setup = build(e, scene(rows[e], S.applying(priors, values, e), e), rows=rows)
         r = run(setup)
         lazy[e] = measure(r, setup, names)
         eager[e] = measure(r, setup, None)

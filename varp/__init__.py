@@ -20,7 +20,8 @@ The package has one folder per part of the paper, each with the same rooms:
                  cone to keep out of (notebook 09)
     studies/     beyond the paper: integrators (notebook 05), maps (notebook 06), the support of
                  every claim over what the paper leaves unstated (notebook 07), other potential
-                 profiles (notebook 07), the energy balance of eq 43 (notebook 09)
+                 profiles (notebook 07), the energy balance of eq 43 (notebook 09), the paper's
+                 Kelly experiments on the robot as built, fans, camera and floor (notebook 10)
     fleets/      beyond the paper: fleets under section 2.2's multi-vehicle rule (notebook 08); the
                  models are kelly/fleet.py and mvarp/fleet.py
     explorers/   for teachers: sliders that re-run an experiment of notebooks 03-04 with other values

@@ -56,7 +56,7 @@ CLAIM_TABLES = {"kelly": ("kelly", "03_kelly_experiments"), "sphere": ("sphere",
                 "sphere_fleet": ("sphere_fleet", "08_cooperative_varp"),
                 "attitude": ("so3", "09_lie_groups_and_energy"), "energy": ("energy", "09_lie_groups_and_energy"),
                 "corridor": ("kelly", "06_maps"), "numerics": ("numerics", "05_numerical_study"),
-                "profile": ("profile", "07_unstated_parameters")}
+                "profile": ("profile", "07_unstated_parameters"), "robot": ("kelly", "10_robot_as_built")}
 
 
 def _rows(path: Path, columns) -> list[tuple[str, dict]]:

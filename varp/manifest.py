@@ -28,7 +28,7 @@ MANIFEST = DATA / "figures.csv"
 COLUMNS = ("figure", "notebook", "batch", "experiment_tables", "rows", "claims_tables", "formats",
            "paper_figure")
 #: The batches of `make figures` (the Makefile runs each one's notebook; kelly and sphere split in two).
-BATCHES = ("kelly", "sphere", "swarm", "numerics", "support", "fleets", "lie", "maps")
+BATCHES = ("kelly", "sphere", "swarm", "numerics", "support", "fleets", "lie", "maps", "robot")
 FORMATS = ("png", "pdf")
 #: The batches whose figures are one experiment-table row each (or a figure's panels), split by make.
 PER_ROW = ("kelly", "sphere")
@@ -76,7 +76,7 @@ def figures_of(batch: str, path=MANIFEST) -> list[str]:
     >>> figures_of("kelly ")
     Traceback (most recent call last):
     ...
-    ValueError: batch 'kelly ' is not one of ('kelly', 'sphere', 'swarm', 'numerics', 'support', 'fleets', 'lie', 'maps')
+    ValueError: batch 'kelly ' is not one of ('kelly', 'sphere', 'swarm', 'numerics', 'support', 'fleets', 'lie', 'maps', 'robot')
     """
     if batch not in BATCHES:
         raise ValueError(f"batch {batch!r} is not one of {BATCHES}")

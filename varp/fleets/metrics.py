@@ -53,7 +53,8 @@ def metrics(run, setup, settings: dict, names=None) -> dict:
     n = setup.n
     h = setup.h
     Z = run[["x", "y"]].to_numpy().reshape(-1, n, 2)
-    F = run[["FR", "FL"]].to_numpy().reshape(-1, n, 2)
+    # the thrusts the fans exert: the law's on ideal fans, the applied ones on limited fans (notebook 10)
+    F = run[["FR_applied", "FL_applied"] if "FR_applied" in run else ["FR", "FL"]].to_numpy().reshape(-1, n, 2)
     t = run["t"].to_numpy()[::n]
     closest, arrivals, turns, start_side = [], [], [], []
     obstacles = [o for o in setup.obstacles if o not in setup.walls]

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..kelly import fleet
-from ..kelly.model import KELLY
+from ..kelly.model import IDEAL_FANS, KELLY
 from ..manifolds import Sphere, aimed_velocity, latlon_to_point
 from ..mvarp import fleet as mvarp_fleet
 from ..paths import DATA
@@ -57,6 +57,8 @@ class FleetSetup:
     pair: tuple
     robot: object
     walls: tuple = ()
+    fan_limits: tuple = IDEAL_FANS          # (F_min, F_max), N: `varp.kelly.fleet.simulate`'s (notebook 10)
+    allocation: str = "clip"                 # `varp.kelly.model.ALLOCATIONS`
 
     @property
     def n(self) -> int:
@@ -88,7 +90,7 @@ class FleetSetup:
         return fleet.simulate(self.sources, self.starts, self.theta0, self.alpha, self.t_final, self.h,
                               Ca_pair=Ca, la_pair=la, Cr_pair=Cr, lr_pair=lr, robot=self.robot,
                               own_sources=self.own_sources if any(self.own_sources) else None,
-                              compiled_loop=compiled_loop)
+                              compiled_loop=compiled_loop, fan_limits=self.fan_limits, allocation=self.allocation)
 
 
 def fleet_rows(path=FLEET_TABLE) -> dict:

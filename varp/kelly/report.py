@@ -44,9 +44,10 @@ class KellyReport(ClaimsReport):
     def __init__(self, experiment: str = "all", overrides: dict | None = None, figures_dir=None,
                  method: str = "euler"):
         super().__init__(kelly_rows(), KELLY_CLAIMS, "kelly", overrides, figures_dir, method)
-        # the Kelly model's other claims tables (Fig 8's corridor: notebook 06), read once for the figures
+        # the Kelly model's other claims tables (Fig 8's corridor: notebook 06), read once for the figures;
+        # not the robot as built's, which are judged on its machines' runs (notebook 10)
         self.other_tables = {path: read_claims(path, "kelly") for path in (DATA / f"{name}_claims.csv"
-                             for name, (model, _) in CLAIM_TABLES.items() if model == "kelly")
+                             for name, (model, _) in CLAIM_TABLES.items() if model == "kelly" and name != "robot")
                              if path != KELLY_CLAIMS}
         if not isinstance(experiment, str):
             raise ValueError(f"experiment must be 'all' or a row of {KELLY_TABLE.name}, got {experiment!r}")

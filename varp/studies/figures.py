@@ -13,10 +13,11 @@ import numpy as np
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.patches import Circle
+from matplotlib.patches import Circle, Rectangle
 from matplotlib.ticker import NullFormatter
 
-from ..figures import OKABE_ITO, PAGE_HEIGHT, PAGE_WIDTH, VERDICT_COLOUR, styled, symbols, titled, wrap
+from ..figures import OKABE_ITO, PAGE_HEIGHT, PAGE_WIDTH, VERDICT_COLOUR, VERDICT_MARK, styled, symbols, titled, wrap
+from ..kelly.figures import plan_view
 
 #: The colour of each outcome of a map.
 #: The colour of each outcome of a map: Okabe and Ito's colour-blind-safe palette, with a lightness that
@@ -287,4 +288,147 @@ def drivers(table, title: str, n: int = 10) -> Figure:
     ax.grid(axis="x", alpha=0.3)
     fig.legend(loc="outside lower center", ncols=2)
     fig.suptitle(title)
+    return fig
+
+
+def _short(text: str, size: float, width: float) -> str:
+    """`text` cut at a word to fit `width` inches at `size` pt, with an ellipsis when cut."""
+    lines = wrap(text, size, width=width, indent="")
+    return lines[0] + (" …" if len(lines) > 1 else "")
+
+
+@styled
+def robot_survival(table, machines: dict, title: str) -> Figure:
+    """The paper's claims (stated or implied) against the machines of notebook 10: one row per claim,
+    one column per machine, each cell coloured and marked by the verdict at our values, with the share
+    of the support study's draws in which it holds. `table` is `varp.studies.robot.support`'s; `machines`
+    {name: label} in column order. A blank cell: the machine does not judge that claim (a floor runs
+    Figs 3, 6, 8 and 10, and not the claims that read the clock)."""
+    paper = table[table["source"] != "ours"]
+    # the runs that hit the floor's edge at our values (their claims are judged on the run up to the hit)
+    hits = {(r.machine, r.experiment) for r in table.itertuples() if r.kind == "on_floor" and r.verdict == "fails"}
+    keys = list(dict.fromkeys(zip(paper["experiment"], paper["claim"])))
+    cells = {(r.machine, r.experiment, r.claim): r for r in paper.itertuples()}
+    height = min(PAGE_HEIGHT, 0.112 * len(keys) + 1.9)
+    fig = Figure(figsize=(PAGE_WIDTH, height), layout="constrained")
+    ax = fig.subplots()
+    names = list(machines)
+    for i, (e, c) in enumerate(keys):
+        for j, name in enumerate(names):
+            r = cells.get((name, e, c))
+            if r is None:
+                continue
+            built = r.cls == "construction"
+            ax.add_patch(Rectangle((j - 0.47, -i - 0.45), 0.94, 0.9, lw=0,
+                                   color="0.88" if built else VERDICT_COLOUR[r.verdict],
+                                   alpha=1.0 if built else 0.28 if r.verdict == "holds" else 0.5))
+            hit = "‡" if (name, e) in hits else ""
+            ax.text(j, -i, f"{VERDICT_MARK[r.verdict]} {100 * r.holds_fraction:.0f}{hit}", ha="center", va="center",
+                    fontsize=7, color="black")
+    counts = []
+    for name in names:
+        mine = paper[(paper["machine"] == name) & (paper["cls"] != "construction")]
+        counts.append(f"{(mine['verdict'] == 'holds').sum()}/{len(mine)}")
+    ax.set_xticks(range(len(names)), [f"{wrap_label(machines[n], 0.62)}\n{k} hold" for n, k in zip(names, counts)],
+                  fontsize=7)
+    ax.grid(False)
+    ax.xaxis.tick_top()
+    ax.set_yticks([-i for i in range(len(keys))], [_short(symbols(f"{e}: {c}"), 7.0, 3.1) for e, c in keys],
+                  fontsize=7)
+    ax.set_xlim(-0.5, len(names) - 0.5)
+    ax.set_ylim(-len(keys) + 0.5, 0.5)
+    ax.tick_params(length=0)
+    for side in ax.spines.values():
+        side.set_visible(False)
+    draws = int(paper["draws"].iloc[0])
+    fig.supxlabel("\n".join(wrap(f"cell: the verdict at our values (✓ holds, ✗ fails, ? inconclusive) and the % of "
+                                  f"{draws} draws of the unstated values in which it holds; blank: not judged on "
+                                  "that machine; grey: by construction (fixed by the parameters, not counted)"
+                                  + ("; ‡ the run hits the floor's edge at our values and stops there" if hits else ""), 7.0, width=PAGE_WIDTH - 0.5, indent="")), fontsize=7)
+    fig.suptitle(title)
+    return fig
+
+
+def wrap_label(text: str, width: float = 1.0) -> str:
+    """A column label wrapped to `width` inches at 7 pt.
+
+    >>> wrap_label("(c) clipped, torque first")
+    '(c) clipped, torque\\nfirst'
+    """
+    return "\n".join(wrap(text, 7.0, width=width, indent=""))
+
+
+@styled
+def fan_alpha_map(table, reference: tuple, title: str) -> Figure:
+    """Fig 3 on fans [0, F_max] against alpha (`varp.studies.robot.fan_alpha_map`), one panel per
+    allocation: each cell coloured by the first of reaches, revolves, avoids that does not hold (green:
+    all three hold), the paper's point `reference` (alpha, F_max) starred."""
+    outcomes = {"all three hold": "#8fd1b4", "does not reach": OKABE_ITO["vermillion"],
+                "reaches, does not revolve": OKABE_ITO["orange"], "revolves, does not avoid": "#263238"}
+    names = list(outcomes)
+
+    def outcome(r):
+        if r["reaches"] != "holds":
+            return "does not reach"
+        if r["revolves"] != "holds":
+            return "reaches, does not revolve"
+        return "revolves, does not avoid" if r["avoids"] != "holds" else "all three hold"
+    allocations = list(dict.fromkeys(table["allocation"]))
+    fig = Figure(figsize=(PAGE_WIDTH, 3.9), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(1, len(allocations), sharey=True))
+    shares = dict.fromkeys(names, 0.0)
+    for ax, allocation in zip(axes, allocations):
+        t = table[table["allocation"] == allocation]
+        F = np.array(sorted(set(t["F_max"])))
+        A = np.array(sorted(set(t["alpha"])))
+        code = np.full((len(F), len(A)), np.nan)
+        for r in t.to_dict("records"):
+            code[np.searchsorted(F, r["F_max"]), np.searchsorted(A, r["alpha"])] = names.index(outcome(r))
+        # cells centred on the grid's points: alpha spaced evenly, F_max geometrically (a log axis)
+        a_edges = np.concatenate([[A[0] - (A[1] - A[0]) / 2], (A[1:] + A[:-1]) / 2, [A[-1] + (A[-1] - A[-2]) / 2]])
+        f_edges = np.concatenate([[F[0] ** 1.5 / F[1] ** 0.5], np.sqrt(F[1:] * F[:-1]), [F[-1] ** 1.5 / F[-2] ** 0.5]])
+        ax.pcolormesh(a_edges, f_edges, code, cmap=ListedColormap(list(outcomes.values())), vmin=-0.5,
+                      vmax=len(names) - 0.5)
+        for k, n in enumerate(names):
+            shares[n] = max(shares[n], float(np.mean(code == k)))
+        ax.plot(*reference, "*", color="white", mec="black", ms=12)
+        ax.set_yscale("log")
+        ax.set_yticks([0.05, 0.1, 0.2, 0.5, 1, 2, 4.5], ["0.05", "0.1", "0.2", "0.5", "1", "2", "4.5"])
+        ax.yaxis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel(symbols("alpha"))
+        counts = {n: float(np.mean(code == k)) for k, n in enumerate(names)}
+        ax.set_title(("each fan clipped alone" if allocation == "clip" else "torque first") + ": "
+                     + f"all three hold in {percent(counts['all three hold'])}", fontsize=8)
+    axes[0].set_ylabel("F_max: the most one fan pushes (N, log scale)")
+    for n, colour in outcomes.items():
+        if shares[n] > 0:
+            axes[0].plot([], [], "s", color=colour, ms=7, label=n)
+    axes[0].plot([], [], "*", color="white", mec="black", ms=12, label=symbols("Fig 3 (alpha = 0.2, 4.5 N)"))
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", fontsize=7, ncols=3)
+    fig.suptitle(title)
+    return fig
+
+
+@styled
+def robot_floor(runs, machine_label: str, base_label: str, claims, title: str) -> Figure:
+    """Figs 3, 6, 8 and 10 scaled to section 3.1's floor: one plan view each, the floor's edges drawn,
+    the run of the robot as built (`runs`: [(experiment, run, setup, base_run, floor, scale, hit)], its
+    run cut at a collision `hit`) over the ideal machine's on the same floor (grey dash-dot); the header
+    holds the claims' verdicts on the floor (`claims`, a `varp.studies.robot.judge_machine` table)."""
+    fig = Figure(figsize=(PAGE_WIDTH, 6.0), layout="constrained")
+    body = titled(fig, title, claims, "data/kelly_claims.csv and data/robot_claims.csv", body_height=5.2)
+    axes = body.subplots(2, 2)
+    for ax, (exp, run, setup, base, floor, scale, hit) in zip(axes.flat, runs):
+        plan_view(ax, run, setup, (-0.3, floor[0] + 0.3, -0.3, floor[1] + 0.3),
+                  base=(base, None, base_label))
+        ax.add_patch(Rectangle((0, 0), floor[0], floor[1], fill=False, lw=1.4, color="black"))
+        if hit:
+            ax.plot(run["x"].iloc[-1], run["y"].iloc[-1], "X", color=OKABE_ITO["vermillion"], ms=9,
+                    mec="black", label="hits the floor's edge")
+        ax.set_title(f"{exp} on the floor (lengths x {scale:.3g})" + (": hits an edge" if hit else ""), fontsize=8)
+    handles = {}
+    for ax in axes.flat:
+        for h, n in zip(*ax.get_legend_handles_labels()):
+            handles.setdefault(n.replace("trajectory", f"trajectory, {machine_label}"), h)
+    body.legend(list(handles.values()), list(handles), loc="outside lower center", ncols=3, fontsize=7)
     return fig

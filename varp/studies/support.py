@@ -57,7 +57,7 @@ MODES = ("unstated", "perturbed")
 #: The two priors of every unstated value, both fixed before any run drew from them: "narrow", the
 #: tightest range the text allows (narrow_low, narrow_high), and "broad", the range until issue 23.
 PRIORS_NAMES = ("narrow", "broad")
-PRIOR_MODELS = (*MODELS, "fleet", "sphere_fleet")
+PRIOR_MODELS = (*MODELS, "fleet", "sphere_fleet", "robot")
 PRIOR_COLUMNS = ("model", "name", "low", "high", "unit", "applies", "stated", "chosen", "why")
 #: The stated values the ±5 % study scales, each by its own factor in [1 - spread, 1 + spread].
 STATED = {"kelly": ("alpha", "Ca_T", "la_T", "Cr_O", "lr_O"),
@@ -116,7 +116,7 @@ def draw_values(priors: list[dict], seed: int) -> dict:
     return {p["name"]: float(rng.uniform(p["low"], p["high"])) for p in priors}
 
 
-def _applying(priors, values: dict, experiment: str) -> dict:
+def applying(priors, values: dict, experiment: str) -> dict:
     return {p["name"]: values[p["name"]] for p in priors
             if p["applies"] is None or experiment in p["applies"]}
 
@@ -177,7 +177,7 @@ def judge_values(model: str, values: dict, priors: list) -> list[tuple]:
     """Every claim of `model`'s table judged with the unstated values `values` ({name: value} for
     each of `priors`): its verdicts under each reading, primary first, in the table's order."""
     rows, _, needed, _, scene = _table(model)[:5]
-    return _judged(model, {e: scene(rows[e], _applying(priors, values, e), e) for e in needed})
+    return _judged(model, {e: scene(rows[e], applying(priors, values, e), e) for e in needed})
 
 
 def _measured(model: str, experiment: str, overrides: dict, names) -> dict:
@@ -220,7 +220,7 @@ def prior_pairs(prior: str = "narrow") -> pd.DataFrame:
     kinds = C.read_kinds()
     rows, scene = _table("kelly")[0], _table("kelly")[4]
     chosen = {p["name"]: p["chosen"] for p in listed}
-    found = {e: _measured("kelly", e, scene(rows[e], _applying(listed, chosen, e), e), names)
+    found = {e: _measured("kelly", e, scene(rows[e], applying(listed, chosen, e), e), names)
              for e, names in (("fig02", ["arrival_time"]), ("fig03", ["time_of_peak_right_lead"]))}
 
     def windows(kind):
