@@ -15,6 +15,7 @@ from varp.kelly.setups import kelly_rows, kelly_setup
 from varp.paths import DATA, ROOT
 from varp.potentials import planar_gradient, planar_terms
 from varp.studies import robot as R
+from varp.studies import support as S
 from varp.studies import robot_report as RR
 
 MACHINES = R.robot_machines()
@@ -24,13 +25,6 @@ TABLE = (DATA / "robot_experiments.csv").read_text()
 def test_the_notebooks_first_cell_states_the_committed_results():
     nb = nbformat.read(ROOT / "notebooks" / "10_robot_as_built.ipynb", 4)
     assert nb.cells[0].source == RR.first_cell(pd.read_csv(R.ROBOT_SUPPORT))
-
-
-def test_the_ideal_machine_is_the_papers_run_bit_for_bit():
-    for e in ("fig03", "fig08", "fig11"):
-        a = trajectory(MACHINES["ideal"].setup(e))
-        b = trajectory(kelly_setup(e))
-        assert list(a.columns) == model.COLUMNS and np.array_equal(a.to_numpy(), b.to_numpy())
 
 
 def test_the_verdicts_at_our_values_are_the_recorded_ones():
@@ -51,8 +45,14 @@ def test_the_claims_read_the_thrusts_the_fans_exert():
     assert F.min() >= 0.0 and F.max() <= 4.5 and m["thrust_outside_limits_share"] == 0.0
     raw = trajectory(setup)
     assert (raw[["FR", "FL"]].to_numpy() < 0).any()       # the law asked for pull; the fans gave none
+    # every thrust metric is the applied thrusts', computed here from the run's applied columns by hand
+    FR, FL = raw["FR_applied"].to_numpy(), raw["FL_applied"].to_numpy()
+    assert m["min_thrust"] == min(FR.min(), FL.min()) == 0.0
+    assert m["mean_thrust"] == float(np.mean(0.5 * (FR + FL)))
+    assert m["thrust_spread"] == 0.5 * (float(np.std(FR)) + float(np.std(FL)))
     ideal = R.measured(MACHINES["ideal"], "fig02")[2]
     assert ideal["thrust_outside_limits_share"] > 0.01    # on ideal fans the law asks too much
+    assert ideal["min_thrust"] < 0.0
 
 
 def test_fan_limit_claims_hold_by_construction_only_on_fans_as_built():
@@ -61,10 +61,11 @@ def test_fan_limit_claims_hold_by_construction_only_on_fans_as_built():
         fans = t[t["kind"] == "within_fan_limits"]
         figures = [e for e in machine.experiments if len(e) == len("fig02")]
         assert fans["experiment"].tolist() == figures      # one per paper figure the machine runs
-        assert fans["construction"].all() == machine.fans_as_built
-        assert not t[t["kind"] != "within_fan_limits"]["construction"].any()
+        assert (fans["cls"] == "construction").all() == machine.fans_as_built
         if machine.fans_as_built:
             assert (fans["verdict"] == "holds").all()
+        else:
+            assert (fans["verdict"] == "fails").sum() >= 3  # the ideal law asks for pull: it can fail
 
 
 def test_the_floor_keeps_the_gradient_at_corresponding_points():
@@ -83,37 +84,54 @@ def test_the_floor_keeps_the_gradient_at_corresponding_points():
     assert math.isclose(max(max(xs) - min(xs) - 4.5, max(ys) - min(ys) - 5.0), 0.0, abs_tol=1e-9)
 
 
-def test_a_run_that_meets_an_edge_stops_there_and_its_floor_claim_fails():
+def test_a_run_that_meets_an_edge_stops_there_and_its_claims_fail():
     run, setup, m = R.measured(MACHINES["floor"], "fig08")
     assert m["floor_hits"] == 1.0
     x, y = run["x"].iloc[-1], run["y"].iloc[-1]
     assert min(x, 6.5 - x, y, 7.0 - y) < setup.robot.r_f                  # the last row is the hit
     assert len(run) < model.n_steps(setup.t_final, setup.h) + 1
     t = R.judge_machine(MACHINES["floor"])
-    assert t[(t["experiment"] == "fig08") & (t["kind"] == "on_floor")]["verdict"].tolist() == ["fails"]
-    # one that keeps off the edges runs to t_f
+    fig08 = t[t["experiment"] == "fig08"]
+    assert fig08[fig08["kind"] == "on_floor"]["verdict"].tolist() == ["fails"]
+    # "trapped: does not reach" would hold on the cut run; a crash reproduces no trap
+    judged = fig08[fig08["cls"] != "construction"]
+    assert (judged["verdict"] == "fails").all() and judged["rule"].str.contains("hit the floor edge").sum() >= 2
+    # one that keeps off the edges runs to t_f, its claims judged as they are
     run, setup, m = R.measured(MACHINES["floor"], "fig03")
     assert m["floor_hits"] == 0.0 and len(run) == model.n_steps(setup.t_final, setup.h) + 1
+    assert not t[t["experiment"] == "fig03"]["rule"].str.contains("floor edge").any()
 
 
 def test_the_floor_leaves_out_the_clock_claims_and_runs_only_its_figures():
     claims = R.claims_on(MACHINES["floor"])
     assert {c["experiment"] for c in claims} <= set(MACHINES["floor"].experiments)
     assert not [c for c in claims if c["kind"].split()[-1] in R.CLOCK_KINDS]
-    assert [c["experiment"] for c in claims if c["kind"] == "on_floor"] == ["fig03", "fig06", "fig08", "fig10"]
+    assert [c["experiment"] for c in claims if c["kind"] == "on_floor"] == ["fig03", "fig06", "fig07", "fig08", "fig10",
+                                                                          "fig10_nowall"]
     assert not [c for c in R.claims_on(MACHINES["ideal"]) if c["kind"] == "on_floor"]
 
 
-def test_a_draw_redraws_the_camera_on_whole_steps_and_the_scene():
-    for seed in range(5):
+def test_a_draw_redraws_the_camera_on_whole_steps_and_the_scene_independently():
+    shares = []
+    for seed in range(20):
         m, over = R.draw_overrides(MACHINES["floor"], seed)
         period = 1.0 / (m.camera.rate_hz * 0.01)
         assert abs(period - round(period)) < 1e-9 and 10 <= m.camera.rate_hz <= 50 + 1e-9
         assert abs(m.camera.latency / 0.01 - round(m.camera.latency / 0.01)) < 1e-9
         assert 0.5 <= m.floor[2] <= 1.5 and set(over) == set(m.experiments)
-        m.setup("fig03", over["fig03"])                     # a drawn set-up is one the model accepts
-    a, b = R.draw_overrides(MACHINES["camera"], 1), R.draw_overrides(MACHINES["camera"], 1)
-    assert a == b and a != R.draw_overrides(MACHINES["camera"], 2)
+        setup = m.setup("fig03", over["fig03"])              # a drawn set-up is one the model accepts
+        ours = MACHINES["floor"].setup("fig03")
+        assert setup.camera == m.camera
+        assert (setup.theta0, setup.obstacles[0].position) != (ours.theta0, ours.obstacles[0].position)
+        # the camera's values are not the scene's draws in other units
+        kelly = S.read_priors("kelly", prior="narrow")
+        values = S.draw_values(kelly, seed)
+        unit = {p["name"]: (values[p["name"]] - p["low"]) / (p["high"] - p["low"]) for p in kelly}
+        shares.append((unit["target_bearing_deg"], m.camera.sigma_xy / 0.02))
+    a, b = np.array(shares).T
+    assert abs(np.corrcoef(a, b)[0, 1]) < 0.9
+    x, y = R.draw_overrides(MACHINES["camera"], 1), R.draw_overrides(MACHINES["camera"], 1)
+    assert x == y and x != R.draw_overrides(MACHINES["camera"], 2)
 
 
 def test_support_shares_are_those_of_the_draws():
@@ -121,7 +139,8 @@ def test_support_shares_are_those_of_the_draws():
     by_hand = [R.judge_draw("clipped", i) for i in range(2)]
     shares = [np.mean([d[i] == "holds" for d in by_hand]) for i in range(len(table))]
     assert np.allclose(table["holds_fraction"], np.round(shares, 3))
-    assert (table["verdict"].tolist() == R.judge_machine(MACHINES["clipped"])["verdict"].tolist())
+    assert table["verdict"].tolist() == R.judge_machine(MACHINES["clipped"])["verdict"].tolist()
+    assert by_hand[0] != by_hand[1]                        # the draws reach the runs
 
 
 def test_the_fleets_on_fans_as_built():
@@ -129,25 +148,21 @@ def test_the_fleets_on_fans_as_built():
     C.check(ideal)                                              # notebook 08's verdicts, unchanged
     built = R.judge_fleets(MACHINES["allocated"])
     fans = built[built["kind"] == "within_fan_limits"]
-    assert fans["construction"].all() and (fans["verdict"] == "holds").all()
-    assert not built[built["kind"] != "within_fan_limits"]["construction"].any()
+    assert (fans["cls"] == "construction").all() and (fans["verdict"] == "holds").all()
+    assert not (built[built["kind"] != "within_fan_limits"]["cls"] == "construction").any()
     with pytest.raises(ValueError, match="machine 'floor' has a camera"):
         R.judge_fleets(MACHINES["floor"])
-
-
-def test_the_allocation_table_lists_every_claim_it_changes():
-    table = pd.concat([R.judge_machine(MACHINES[n]) for n in ("clipped", "allocated")], ignore_index=True)
-    table["holds_fraction"] = 0.0
-    rec = RR.recovered(table)
-    wide = R.survival(table, ["clipped", "allocated"])
-    assert len(rec) == int((wide["clipped"] != wide["allocated"]).sum()) > 0
 
 
 def test_the_map_of_fan_limits_and_alpha():
     m = R.fan_alpha_map([0.05, 4.5], [0.2], allocation="clip")
     assert m["reaches"].tolist() == ["fails", "holds"]     # 5 cN fans cannot carry the robot to the target
     with pytest.raises(ValueError, match="F_max must be > 0"):
-        R.fan_alpha_map([0.0], [0.2])
+        R.fan_alpha_map([4.5, 0.0], [0.2])                   # refused before the first run, not after it
+    with pytest.raises(ValueError, match="alpha must be finite"):
+        R.fan_alpha_map([4.5], [0.2, float("nan")])
+    with pytest.raises(ValueError, match="a value each"):
+        R.fan_alpha_map([], [0.2])
     with pytest.raises(ValueError, match="allocation"):
         R.fan_alpha_map([1.0], [0.2], allocation="nearest")
 

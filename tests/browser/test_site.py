@@ -57,7 +57,7 @@ def test_the_site_has_every_page_the_edition_promises():
     expected = {"index.html", "gallery.html", "claims.html", "tables/index.html",
                 "tables/kelly_experiments.html", "tables/sphere_experiments.html"}
     assert expected <= set(PAGES)
-    assert len([p for p in PAGES if p.startswith("notebooks/")]) == 9
+    assert len([p for p in PAGES if p.startswith("notebooks/")]) == len(list((ROOT / "notebooks").glob("*.ipynb")))
 
 
 @pytest.mark.parametrize("name", PAGES)

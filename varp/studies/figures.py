@@ -291,12 +291,6 @@ def drivers(table, title: str, n: int = 10) -> Figure:
     return fig
 
 
-def _short(text: str, size: float, width: float) -> str:
-    """`text` cut at a word to fit `width` inches at `size` pt, with an ellipsis when cut."""
-    lines = wrap(text, size, width=width, indent="")
-    return lines[0] + (" …" if len(lines) > 1 else "")
-
-
 @styled
 def robot_survival(table, machines: dict, title: str) -> Figure:
     """The paper's claims (stated or implied) against the machines of notebook 10: one row per claim,
@@ -309,34 +303,38 @@ def robot_survival(table, machines: dict, title: str) -> Figure:
     hits = {(r.machine, r.experiment) for r in table.itertuples() if r.kind == "on_floor" and r.verdict == "fails"}
     keys = list(dict.fromkeys(zip(paper["experiment"], paper["claim"])))
     cells = {(r.machine, r.experiment, r.claim): r for r in paper.itertuples()}
-    height = min(PAGE_HEIGHT, 0.112 * len(keys) + 1.9)
+    # each label wrapped, never cut, its row as tall as its lines; y: each row's centre, top down
+    labels = [_claim_label(e, c, "", width=3.55) for e, c in keys]
+    lines = np.array([len(lab) for lab in labels])
+    tops = np.concatenate([[0], np.cumsum(lines)[:-1]])
+    centres = -(tops + lines / 2.0) + 0.5
+    height = min(PAGE_HEIGHT, 0.104 * lines.sum() + 1.75)
     fig = Figure(figsize=(PAGE_WIDTH, height), layout="constrained")
     ax = fig.subplots()
     names = list(machines)
-    for i, (e, c) in enumerate(keys):
+    for i, ((e, c), y, n) in enumerate(zip(keys, centres, lines)):
         for j, name in enumerate(names):
             r = cells.get((name, e, c))
             if r is None:
                 continue
             built = r.cls == "construction"
-            ax.add_patch(Rectangle((j - 0.47, -i - 0.45), 0.94, 0.9, lw=0,
+            ax.add_patch(Rectangle((j - 0.47, y - n / 2.0 + 0.05), 0.94, n - 0.1, lw=0,
                                    color="0.88" if built else VERDICT_COLOUR[r.verdict],
                                    alpha=1.0 if built else 0.28 if r.verdict == "holds" else 0.5))
             hit = "‡" if (name, e) in hits else ""
-            ax.text(j, -i, f"{VERDICT_MARK[r.verdict]} {100 * r.holds_fraction:.0f}{hit}", ha="center", va="center",
+            ax.text(j, y, f"{VERDICT_MARK[r.verdict]} {100 * r.holds_fraction:.0f}{hit}", ha="center", va="center",
                     fontsize=7, color="black")
     counts = []
     for name in names:
         mine = paper[(paper["machine"] == name) & (paper["cls"] != "construction")]
         counts.append(f"{(mine['verdict'] == 'holds').sum()}/{len(mine)}")
-    ax.set_xticks(range(len(names)), [f"{wrap_label(machines[n], 0.62)}\n{k} hold" for n, k in zip(names, counts)],
+    ax.set_xticks(range(len(names)), [f"{wrap_label(machines[n], 0.55)}\n{k} hold" for n, k in zip(names, counts)],
                   fontsize=7)
     ax.grid(False)
     ax.xaxis.tick_top()
-    ax.set_yticks([-i for i in range(len(keys))], [_short(symbols(f"{e}: {c}"), 7.0, 3.1) for e, c in keys],
-                  fontsize=7)
+    ax.set_yticks(centres, ["\n".join(lab) for lab in labels], fontsize=7)
     ax.set_xlim(-0.5, len(names) - 0.5)
-    ax.set_ylim(-len(keys) + 0.5, 0.5)
+    ax.set_ylim(-lines.sum() + 0.5, 0.5)
     ax.tick_params(length=0)
     for side in ax.spines.values():
         side.set_visible(False)
@@ -363,8 +361,8 @@ def fan_alpha_map(table, reference: tuple, title: str) -> Figure:
     """Fig 3 on fans [0, F_max] against alpha (`varp.studies.robot.fan_alpha_map`), one panel per
     allocation: each cell coloured by the first of reaches, revolves, avoids that does not hold (green:
     all three hold), the paper's point `reference` (alpha, F_max) starred."""
-    outcomes = {"all three hold": "#8fd1b4", "does not reach": OKABE_ITO["vermillion"],
-                "reaches, does not revolve": OKABE_ITO["orange"], "revolves, does not avoid": "#263238"}
+    outcomes = {"all three hold": "#8fd1b4", "does not reach": "#4d4d4d",
+                "reaches, does not revolve": OKABE_ITO["orange"], "revolves, does not avoid": OKABE_ITO["vermillion"]}
     names = list(outcomes)
 
     def outcome(r):
@@ -397,9 +395,12 @@ def fan_alpha_map(table, reference: tuple, title: str) -> Figure:
         ax.yaxis.set_minor_formatter(NullFormatter())
         ax.set_xlabel(symbols("alpha"))
         counts = {n: float(np.mean(code == k)) for k, n in enumerate(names)}
-        ax.set_title(("each fan clipped alone" if allocation == "clip" else "torque first") + ": "
-                     + f"all three hold in {percent(counts['all three hold'])}", fontsize=8)
-    axes[0].set_ylabel("F_max: the most one fan pushes (N, log scale)")
+        at = t[(t["alpha"] == reference[0]) & (t["F_max"] == reference[1])]
+        verdict = outcome(at.iloc[0]) if len(at) else "not on the grid"
+        ax.set_title(("each fan clipped alone" if allocation == "clip" else "torque first")
+                     + f": all three hold in {percent(counts['all three hold'])} of cells;\nat Fig 3's point: {verdict}",
+                     fontsize=8)
+    axes[0].set_ylabel("F_max: the most one fan pushes (N, log scale;\nsection 3.1's fans: 4.5)")
     for n, colour in outcomes.items():
         if shares[n] > 0:
             axes[0].plot([], [], "s", color=colour, ms=7, label=n)
@@ -416,7 +417,7 @@ def robot_floor(runs, machine_label: str, base_label: str, claims, title: str) -
     run cut at a collision `hit`) over the ideal machine's on the same floor (grey dash-dot); the header
     holds the claims' verdicts on the floor (`claims`, a `varp.studies.robot.judge_machine` table)."""
     fig = Figure(figsize=(PAGE_WIDTH, 6.0), layout="constrained")
-    body = titled(fig, title, claims, "data/kelly_claims.csv and data/robot_claims.csv", body_height=5.2)
+    body = titled(fig, title, claims, "data/kelly_claims.csv and data/robot_claims.csv", body_height=5.6)
     axes = body.subplots(2, 2)
     for ax, (exp, run, setup, base, floor, scale, hit) in zip(axes.flat, runs):
         plan_view(ax, run, setup, (-0.3, floor[0] + 0.3, -0.3, floor[1] + 0.3),

@@ -60,6 +60,9 @@ ROBOT_SCHEMA = {"label": "str", "short": "str", "F_min": "floats", "F_max": "flo
 #: Kinds that compare a time with one the paper states ("around t = 200 s"): not judged on the floor,
 #: whose route is shorter by the scale factor while the clock is not.
 CLOCK_KINDS = ("around_time",)
+#: The random stream of the camera's and the floor's draws (`varp.studies.support.draw_values`): apart
+#: from the scene's (stream 10), so that the two sets of values are independent.
+ROBOT_STREAM = 12
 
 
 @dataclass(frozen=True)
@@ -271,12 +274,38 @@ def judge_machine(machine: Machine, overrides: dict | None = None) -> pd.DataFra
     a `varp.claims.evaluate` table with the machine's name, and by-construction marks: a fan-limit
     claim on fans that cannot leave [0, F_max] holds whatever the law asks."""
     claims = claims_on(machine)
-    needed = C.metrics_read(claims, sorted({c["experiment"] for c in claims} | C.references(claims)))
+    experiments = sorted({c["experiment"] for c in claims} | C.references(claims))
+    needed = C.metrics_read(claims, experiments)
+    if machine.floor is not None:         # whether each run hits an edge is read for every claim
+        needed = {e: list(dict.fromkeys([*needed.get(e, []), "floor_hits"])) for e in experiments}
     rows = kelly_rows()
     found = {e: measured(machine, e, (overrides or {}).get(e), names, rows)[2] for e, names in needed.items()}
     table = C.evaluate(claims, found)
     table.insert(0, "machine", machine.name)
-    table["construction"] = [c["kind"] == "within_fan_limits" and machine.fans_as_built for c in claims]
+    built = [c["kind"] == "within_fan_limits" and machine.fans_as_built for c in claims]
+    table.loc[built, "cls"] = "construction"
+    return crashed(table, claims, found)
+
+
+def crashed(table: pd.DataFrame, claims: list, found: dict) -> pd.DataFrame:
+    """A run that hits the floor's edge reproduces nothing of its figure: every claim about it, or
+    comparing with it, fails (its floor claim says why), except those fixed by the parameters alone.
+
+    >>> t = pd.DataFrame({"experiment": ["fig08", "fig08"], "kind": ["not reaches", "on_floor"], "cls": ["absolute"] * 2,
+    ...                   "verdict": ["holds", "fails"], "rule": ["not <= 0.5", "== 0.0"]})
+    >>> cs = [{"experiment": "fig08", "reference": ""}] * 2
+    >>> crashed(t, cs, {"fig08": {"floor_hits": 1.0}})[["verdict", "rule"]].values.tolist()
+    [['fails', 'not <= 0.5; the run hit the floor edge: fails'], ['fails', '== 0.0']]
+    """
+    hit = {e for e, m in found.items() if m.get("floor_hits") == 1.0}
+    if not hit:
+        return table
+    table = table.copy()
+    for i, c in enumerate(claims):
+        if (c["experiment"] in hit or c["reference"] in hit) and table.at[i, "kind"] != "on_floor" \
+                and table.at[i, "cls"] != "construction":
+            table.at[i, "verdict"] = "fails"
+            table.at[i, "rule"] = f"{table.at[i, 'rule']}; the run hit the floor edge: fails"
     return table
 
 
@@ -290,10 +319,13 @@ def draw_overrides(machine: Machine, seed: int) -> tuple:
     """
     priors = S.read_priors("kelly", prior="narrow")
     values = S.draw_values(priors, seed)
-    ours = {p["name"]: p for p in S.read_priors("robot", prior="narrow")}
-    drawn = S.draw_values(list(ours.values()), seed)
+    drawn = S.draw_values(S.read_priors("robot", prior="narrow"), seed, stream=ROBOT_STREAM)
     rows = kelly_rows()
-    h = rows[machine.experiments[0]]["h"]
+    steps = {rows[e]["h"] for e in machine.experiments}
+    if len(steps) != 1:
+        raise ValueError(f"machine {machine.name!r}: its experiments have steps {sorted(steps)}; a camera's frames "
+                         "are whole steps of one h")
+    h = steps.pop()
     if machine.camera is not None:
         period = max(1, round(1.0 / (drawn["camera_hz"] * h)))        # a whole number of steps per frame
         machine = replace(machine, camera=Camera(1.0 / (period * h), round(drawn["latency"] / h) * h,
@@ -337,7 +369,7 @@ def support(names=None, draws: int = 100, *, seed: int = 0, workers: int = 2, pr
     out = pd.concat(out, ignore_index=True)
     out["typical"] = [S.typical(v, f) for v, f in zip(out["verdict"], out["holds_fraction"])]
     return out[["machine", "experiment", "claim", "source", "kind", "cls", "metric", "value", "rule", "verdict",
-                "construction", "draws", "holds_fraction", "ci_low", "ci_high", "typical"]]
+                "draws", "holds_fraction", "ci_low", "ci_high", "typical"]]
 
 
 def survival(table: pd.DataFrame, machines=None) -> pd.DataFrame:
@@ -372,12 +404,15 @@ def fan_alpha_map(F_max_values, alphas, experiment: str = "fig03", allocation: s
     tests = {k: C.kind_of(kinds, k, "kelly") for k in ("reaches", "revolves", "avoids")}
     rows = kelly_rows()
     allocation = choice("allocation", allocation, kelly_model.ALLOCATIONS)
+    F_max_values = [positive("F_max", finite_real("F_max", F)) for F in F_max_values]
+    alphas = [positive("alpha", finite_real("alpha", a)) for a in alphas]
+    if not F_max_values or not alphas:
+        raise ValueError(f"F_max_values and alphas need a value each at least, got {len(F_max_values)} and "
+                         f"{len(alphas)}")
     out = []
     for F_max in F_max_values:
-        F_max = positive("F_max", F_max)
         machine = Machine("map", "map", "map", (0.0, F_max), allocation, None, None, (experiment,))
         for alpha in alphas:
-            alpha = positive("alpha", finite_real("alpha", alpha))
             m = measured(machine, experiment, {"alpha": alpha}, [d["metric"] for d in tests.values()], rows)[2]
             out.append(dict(allocation=allocation, F_max=F_max, alpha=alpha, **{k: C.verdict(m[d["metric"]], d["op"], d["threshold"],
                                                                         d["margin"]) for k, d in tests.items()}))
@@ -409,7 +444,8 @@ def judge_fleets(machine: Machine) -> pd.DataFrame:
         found[e] = fleet_metrics.metrics(setup.simulate(), setup, settings, names)
     table = C.evaluate(claims, found)
     table.insert(0, "machine", machine.name)
-    table["construction"] = [c["kind"] == "within_fan_limits" and machine.fans_as_built for c in claims]
+    built = [c["kind"] == "within_fan_limits" and machine.fans_as_built for c in claims]
+    table.loc[built, "cls"] = "construction"
     return table
 
 

@@ -27,7 +27,9 @@ FLOOR_FIGURES = ("fig03", "fig06", "fig08", "fig10")
 #: Fig 3 on fans [0, F_max] against alpha: the map's ranges (`map_points` values each, F_max spaced
 #: geometrically: the law's thrusts are small after the start, so the low limits are where it changes).
 MAP_ALPHA = (0.1, 1.0)
-MAP_F_MAX = (0.05, 6.0)
+MAP_F_MAX = (0.05, 4.5)
+#: Fig 3's (alpha, F_max): the caption's alpha and section 3.1's fans.
+PAPER_POINT = (0.2, 4.5)
 
 
 def check_parameters(draws, map_points, figures_dir, write_dir) -> tuple:
@@ -96,16 +98,20 @@ def show_survival(table: pd.DataFrame, figures_dir=None):
 
 def fan_map(points: int) -> pd.DataFrame:
     """Fig 3 on fans [0, F_max], each fan clipped alone and torque first, on a grid of `points` alphas
-    by `points` F_max."""
-    F_max = np.round(np.geomspace(*MAP_F_MAX, points), 6).tolist()
-    alphas = np.round(np.linspace(*MAP_ALPHA, points), 6).tolist()
+    by `points` F_max, with Fig 3's own point (`PAPER_POINT`) on it.
+
+    >>> sorted(set(fan_map(2)["alpha"])), sorted(set(fan_map(2)["F_max"]))
+    ([0.1, 0.2, 1.0], [0.05, 4.5])
+    """
+    F_max = sorted(set(np.round(np.geomspace(*MAP_F_MAX, points), 6).tolist()) | {PAPER_POINT[1]})
+    alphas = sorted(set(np.round(np.linspace(*MAP_ALPHA, points), 6).tolist()) | {PAPER_POINT[0]})
     return pd.concat([R.fan_alpha_map(F_max, alphas, allocation=a) for a in R.kelly_model.ALLOCATIONS],
                      ignore_index=True)
 
 
 def show_map(table: pd.DataFrame, figures_dir=None):
     """The fan limit against alpha for Fig 3, saved."""
-    fig = F.fan_alpha_map(table, (0.2, 4.5), "Fig 3 on fans that push between 0 and F_max: "
+    fig = F.fan_alpha_map(table, PAPER_POINT, "Fig 3 on fans that push between 0 and F_max: "
                                              "where it still reaches, revolves and avoids")
     return save_into(figures_dir, "robot_fan_alpha.png", fig)
 
@@ -128,7 +134,8 @@ def show_floor(table: pd.DataFrame, figures_dir=None):
     """Figs 3, 6, 8 and 10 on the floor, the robot as built over the ideal one, with the verdicts of
     their claims on the robot as built (from `table`, the support table), saved."""
     machines = R.robot_machines()
-    claims = table[(table["machine"] == AS_BUILT) & table["experiment"].isin(FLOOR_FIGURES)]
+    claims = table[(table["machine"] == AS_BUILT) & table["experiment"].isin(FLOOR_FIGURES)
+                   & (table["kind"] != "within_fan_limits")]       # by construction on these fans: notebook 10 lists them
     fig = F.robot_floor(floor_runs(), machines[AS_BUILT].label, f"{machines[FLOOR_BASE].label}, for comparison",
                         claims, "Figs 3, 6, 8 and 10 on section 3.1's floor of 6.5 m x 7.0 m, the robot as built")
     return save_into(figures_dir, "robot_floor.png", fig)
@@ -154,7 +161,7 @@ def fleets(names=("ideal", "clipped", "allocated")) -> pd.DataFrame:
     tables = [R.judge_fleets(machines[n]) for n in names]
     out = tables[0][["experiment", "claim", "kind"]].copy()
     for n, t in zip(names, tables):
-        out[n] = [f"{v} (by construction)" if c else v for v, c in zip(t["verdict"], t["construction"])]
+        out[n] = [f"{v} (by construction)" if c == "construction" else v for v, c in zip(t["verdict"], t["cls"])]
     return out
 
 

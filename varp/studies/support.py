@@ -106,13 +106,15 @@ def read_priors(model: str, path=PRIORS, prior: str = "broad") -> list[dict]:
     return out
 
 
-def draw_values(priors: list[dict], seed: int) -> dict:
-    """One draw: every prior's value, uniform in its range, from a generator seeded by `seed`.
+def draw_values(priors: list[dict], seed: int, stream: int = 10) -> dict:
+    """One draw: every prior's value, uniform in its range, from a generator seeded by (`stream`, `seed`);
+    priors drawn apart (notebook 10's camera beside the scene) take another stream, so that their values
+    are independent of the first list's.
 
     >>> {k: round(v, 6) for k, v in draw_values([{"name": "a", "low": 0.0, "high": 1.0}], seed=0).items()}
     {'a': 0.956002}
     """
-    rng = np.random.default_rng([10, int(seed)])
+    rng = np.random.default_rng([int(stream), int(seed)])
     return {p["name"]: float(rng.uniform(p["low"], p["high"])) for p in priors}
 
 
