@@ -298,6 +298,8 @@ def index_page(notebooks=NOTEBOOKS, data=DATA) -> str:
              f"- {link('gallery.html', 'The gallery')}: Figures 2–20 beside the paper's captions and our verdicts",
              f"- {link('claims.html', 'The claims')}: every claim with its verdict and support, to filter and sort",
              f"- {link('tables/index.html', 'The data tables')}: every table of `data/`, each row with an anchor",
+             f"- Explorers, for teachers and students: {link('explorer_kelly.html', 'the Kelly robot of Fig 3')} and "
+             f"{link('explorer_sphere.html', 'M-VARP on the sphere, Fig 17')}, re-run in the browser as a slider moves",
              f"- {link('docs/developers.html', 'For developers')}: the layout of the code, the tests, the build, "
              "the speed, the dependencies, and what we found beyond the paper",
              "", "## Chapters", ""]
@@ -306,7 +308,7 @@ def index_page(notebooks=NOTEBOOKS, data=DATA) -> str:
     lines += ["", "```{toctree}", ":hidden:", ":caption: Chapters", ""]
     lines += [f"notebooks/{nb.stem}" for nb in chapters]
     lines += ["```", "", "```{toctree}", ":hidden:", ":caption: The results", "", "gallery", "claims",
-              "tables/index", "```", "", "```{toctree}", ":hidden:", ":caption: For developers", "",
+              "tables/index", "explorer_kelly", "explorer_sphere", "```", "", "```{toctree}", ":hidden:", ":caption: For developers", "",
               "docs/developers", "```", ""]
     return "\n".join(lines)
 

@@ -20,7 +20,7 @@ from sphinx.cmd.build import build_main
 
 from ..io import atomic_path
 from ..paths import DATA, FIGURES, ROOT
-from . import pages
+from . import explorer, pages
 
 BUILD = ROOT / "build"
 SRC = BUILD / "site-src"
@@ -74,6 +74,7 @@ def layout(src=SRC, data=DATA, figures=FIGURES, notebooks=pages.NOTEBOOKS) -> li
             "claims.md": pages.claims_page(pages.claims_records(data)),
             "tables/index.md": pages.tables_index_page(tables), "conf.py": CONF}
     text.update({f"tables/{t.stem}.md": pages.table_page(t) for t in tables})
+    text.update({f"explorer_{m}.md": explorer.explorer_page(m) for m in explorer.PAGES})
     for doc in sorted(DOCS.glob("*.md")):        # the developers' pages of docs/, as they are
         text[f"docs/{doc.name}"] = doc.read_text()
     for name, body in text.items():

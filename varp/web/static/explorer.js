@@ -1,0 +1,438 @@
+/* The web edition's explorers (varp.web.explorer, issue 27): Fig 3's Kelly robot and Fig 17's S^2
+ * scene re-run in the browser when a slider moves, offline, with no library.
+ *
+ * The models are a JavaScript twin of varp's compiled loops, written next to what they mirror and
+ * pinned to varp by tests/browser/test_explorer.py on every row of data/kelly_experiments.csv and
+ * data/sphere_experiments.csv:
+ *   kellyRun   forward Euler (eqs 29-32) of the plant (eq 5) under the thrusts of eqs 20-23, with
+ *              grad V of eq 7 (varp.kelly.compiled.trajectory, varp.potentials.planar_gradient)
+ *   sphereRun  eq 52 under the control field of eq 42, with eq 53's exp, log and transport
+ *              (varp.mvarp.compiled.trajectory, varp.manifolds.compiled)
+ * The rows (set-ups built by varp.kelly.setups and varp.mvarp.setups) and the sliders (those of
+ * varp.explorers, with their checks' messages) come from the page's JSON, written by varp.web.explorer.
+ *
+ * window.varpExplorer.run(params) runs one experiment: params are papermill's names
+ * ({experiment: "fig03", alpha: 0.4}; names left out take the table's values); it returns the run's
+ * columns named as varp's tables (t x y u v theta omega FR FL; step t x1 x2 x3 v1 v2 v3 on S^2), or
+ * throws an Error whose message is varp's.
+ */
+(function () {
+  "use strict";
+
+  var TWO_PI = 2.0 * Math.PI;
+
+  // ---------------------------------------------------------------- messages, as varp's checks word them
+  function pyRepr(x) {            // Python's repr of a float (or of a string, quoted)
+    if (typeof x === "string") { return "'" + x + "'"; }
+    if (typeof x !== "number") { return String(x); }
+    if (isNaN(x)) { return "nan"; }
+    if (!isFinite(x)) { return x > 0 ? "inf" : "-inf"; }
+    if (x === 0) { return Object.is(x, -0) ? "-0.0" : "0.0"; }
+    var parts = x.toExponential().split("e"), exp = Number(parts[1]);
+    if (exp < -4 || exp >= 16) {                 // Python's shortest repr switches to an exponent here
+      return parts[0] + "e" + (exp < 0 ? "-" : "+") + (Math.abs(exp) < 10 ? "0" : "") + Math.abs(exp);
+    }
+    var s = String(x);
+    return /[.e]/.test(s) ? s : s + ".0";
+  }
+
+  var MAX_MAGNITUDE = 1e100;      // varp.checks.MAX_MAGNITUDE
+
+  function number(name, value) {  // what varp.checks.finite_real accepts: a number, not text or a flag
+    if (typeof value !== "number") {
+      throw new Error(name + " must be a finite real number, got " + pyRepr(value));
+    }
+    return value;
+  }
+
+  var CHECKS = {
+    finite_real: function (name, v) {
+      v = number(name, v);
+      if (!isFinite(v)) { throw new Error(name + " must be finite, got " + pyRepr(v)); }
+      if (Math.abs(v) > MAX_MAGNITUDE) {
+        throw new Error(name + " = " + pyRepr(v) + " is beyond 1e+100 in size, where the arithmetic of a step would overflow");
+      }
+      return v;
+    },
+    positive: function (name, v) {
+      v = CHECKS.finite_real(name, v);
+      if (!(v > 0)) { throw new Error(name + " must be > 0, got " + pyRepr(v)); }
+      return v;
+    },
+    nonnegative: function (name, v) {
+      v = CHECKS.finite_real(name, v);
+      if (!(v >= 0)) { throw new Error(name + " must be >= 0, got " + pyRepr(v)); }
+      return v;
+    }
+  };
+
+  // ---------------------------------------------------------------- the potential (eqs 4, 7, 42)
+  function coefficients(C_a, l_a, C_r, l_r) {   // varp.potentials.slope_columns: (k_a, l_a, k_r, l_r)
+    var onA = C_a !== 0.0, onR = C_r !== 0.0;
+    var la = onA ? l_a : 1.0, lr = onR ? l_r : 1.0;
+    return [onA ? C_a / la : 0.0, la, onR ? -C_r / lr : 0.0, lr];
+  }
+
+  function slope(d, k) {                          // varp.potentials.slope
+    return k[0] * Math.exp(-d / k[1]) + k[2] * Math.exp(-d / k[3]);
+  }
+
+  // ---------------------------------------------------------------- the Kelly robot (eqs 5, 20-23, 29-32)
+  function kellyScene(row, p) {
+    var target = Object.assign({}, row.target), obstacles = row.obstacles.map(function (o) { return Object.assign({}, o); });
+    ["Ca_T", "la_T", "Cr_T", "lr_T"].forEach(function (n) { if (n in p) { target[n.slice(0, 2)] = p[n]; } });
+    ["Cr_O", "lr_O"].forEach(function (n) { if (n in p) { obstacles.forEach(function (o) { o[n.slice(0, 2)] = p[n]; }); } });
+    var start = ["start_x" in p ? p.start_x : row.start[0], "start_y" in p ? p.start_y : row.start[1]];
+    var sources = [target].concat(obstacles);
+    sources.forEach(function (s, j) {      // varp.kelly.model.check_start
+      if (s.Cr > 0 && start[0] === s.x && start[1] === s.y) {
+        throw new Error("start (" + pyRepr(start[0]) + ", " + pyRepr(start[1]) + ") is inside obstacle sources[" + j +
+                        "] (distance 0), where its repulsion has no direction");
+      }
+    });
+    return { alpha: "alpha" in p ? p.alpha : row.alpha, start: start, target: target, obstacles: obstacles,
+             terms: sources.map(function (s) { return [s.x, s.y, coefficients(s.Ca, s.la, s.Cr, s.lr)]; }) };
+  }
+
+  function kellyRun(row, p) {
+    var scene = kellyScene(row, p), terms = scene.terms, alpha = scene.alpha, r = row.robot, h = row.h;
+    var steps = Math.round(row.t_final / h), n, j;
+    var cols = { t: new Float64Array(steps + 1), x: new Float64Array(steps + 1), y: new Float64Array(steps + 1),
+                 u: new Float64Array(steps + 1), v: new Float64Array(steps + 1), theta: new Float64Array(steps + 1),
+                 omega: new Float64Array(steps + 1), FR: new Float64Array(steps + 1), FL: new Float64Array(steps + 1) };
+    var x = scene.start[0], y = scene.start[1], u = row.u0, v = row.v0, th = row.theta0, om = row.omega0;
+    for (n = 0; n <= steps; n++) {
+      var gx = 0.0, gy = 0.0;                              // grad V (eq 7), planar_gradient
+      for (j = 0; j < terms.length; j++) {
+        var dx = x - terms[j][0], dy = y - terms[j][1], d = Math.sqrt(dx * dx + dy * dy);
+        if (d === 0.0) { continue; }
+        var f = slope(d, terms[j][2]) / d;
+        gx += f * dx;
+        gy += f * dy;
+      }
+      var c = Math.cos(th), s = Math.sin(th);
+      var F1 = -0.5 * gx, F2 = -0.5 * gy;                  // eqs 20-21
+      var FR = 0.5 * alpha + (c - s) * F1 + (s + c) * F2;  // eq 22
+      var FL = 0.5 * alpha + (c + s) * F1 + (s - c) * F2;  // eq 23
+      cols.t[n] = n * h; cols.x[n] = x; cols.y[n] = y; cols.u[n] = u; cols.v[n] = v; cols.theta[n] = th;
+      cols.omega[n] = om; cols.FR[n] = FR; cols.FL[n] = FL;
+      if (n === steps) { break; }
+      var push = FR + FL;                                  // eq 5, plant_rates
+      var ru = (-r.mu * u + push * c) / r.m, rv = (-r.mu * v + push * s) / r.m;
+      var rom = (-r.psi * om + (FR - FL) * r.r_f) / r.J;
+      x = x + h * u; y = y + h * v; u = u + h * ru; v = v + h * rv; th = th + h * om; om = om + h * rom;   // eqs 29-32
+      if (!isFinite(x + y + u + v + th + om)) {
+        throw new Error("kelly.compiled.trajectory: the state is not finite at step " + (n + 1));
+      }
+    }
+    for (n = 0; n <= steps; n++) {                         // varp.kelly.model.wrap_angle
+      var w = ((cols.theta[n] % TWO_PI) + TWO_PI) % TWO_PI;
+      cols.theta[n] = w >= TWO_PI ? 0.0 : w;
+    }
+    return { columns: cols, scene: scene };
+  }
+
+  // ---------------------------------------------------------------- S^2 (eqs 42, 52, 53)
+  function s2exp(x, v) {
+    var t = Math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), c = Math.cos(t), sinc = t > 0.0 ? Math.sin(t) / t : 1.0;
+    return [x[0] * c + v[0] * sinc, x[1] * c + v[1] * sinc, x[2] * c + v[2] * sinc];
+  }
+
+  function s2log(x, y) {
+    var a0 = y[0] - x[0], a1 = y[1] - x[1], a2 = y[2] - x[2];
+    var s = Math.sqrt(Math.pow(y[0] + x[0], 2) + Math.pow(y[1] + x[1], 2) + Math.pow(y[2] + x[2], 2));
+    var p = x[0] * a0 + x[1] * a1 + x[2] * a2;
+    var w0 = a0 - p * x[0], w1 = a1 - p * x[1], w2 = a2 - p * x[2];
+    var nw = Math.sqrt(w0 * w0 + w1 * w1 + w2 * w2);
+    if (nw === 0.0) { return [0.0, 0.0, 0.0]; }
+    var g = 2.0 * Math.atan2(Math.sqrt(a0 * a0 + a1 * a1 + a2 * a2), s) / nw;
+    return [g * w0, g * w1, g * w2];
+  }
+
+  function s2transport(x, y, v) {
+    var f = (y[0] * v[0] + y[1] * v[1] + y[2] * v[2]) / (1.0 + (x[0] * y[0] + x[1] * y[1] + x[2] * y[2]));
+    return [v[0] - (x[0] + y[0]) * f, v[1] - (x[1] + y[1]) * f, v[2] - (x[2] + y[2]) * f];
+  }
+
+  function s2dist(x, y) {
+    var a = [y[0] - x[0], y[1] - x[1], y[2] - x[2]], b = [y[0] + x[0], y[1] + x[1], y[2] + x[2]];
+    return 2.0 * Math.atan2(Math.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), Math.sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]));
+  }
+
+  function latlon(lat, lon) {                             // varp.manifolds.latlon_to_point
+    var a = lat * (Math.PI / 180), b = lon * (Math.PI / 180);
+    return [Math.cos(a) * Math.cos(b), Math.cos(a) * Math.sin(b), Math.sin(a)];
+  }
+
+  function aimed(x, q, speed, angleDeg) {                 // varp.manifolds.aimed_velocity on S^2
+    var t = s2log(x, q), n = Math.sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    if (n === 0.0) {
+      throw new Error("target coincides with x = [" + x.map(pyRepr).join(", ") + "] (start 0): no direction to aim at");
+    }
+    var e = [t[0] / n, t[1] / n, t[2] / n], a = angleDeg * (Math.PI / 180);
+    var k = [x[1] * e[2] - x[2] * e[1], x[2] * e[0] - x[0] * e[2], x[0] * e[1] - x[1] * e[0]];   // x cross e
+    var ca = Math.cos(a), sa = Math.sin(a);
+    return [speed * (ca * e[0] + sa * k[0]), speed * (ca * e[1] + sa * k[1]), speed * (ca * e[2] + sa * k[2])];
+  }
+
+  function sphereScene(row, p) {
+    var target = Object.assign({}, row.target), obstacles = row.obstacles.map(function (o) { return Object.assign({}, o); });
+    ["Ca_T", "la_T", "Cr_T", "lr_T"].forEach(function (n) { if (n in p) { target[n.slice(0, 2)] = p[n]; } });
+    ["Cr_O", "lr_O"].forEach(function (n) { if (n in p) { obstacles.forEach(function (o) { o[n.slice(0, 2)] = p[n]; }); } });
+    var x0 = row.x0, v0 = row.v0;
+    if ("x0_lat" in p || "x0_lon" in p || "aim0" in p) {
+      x0 = "x0_lat" in p || "x0_lon" in p ? latlon("x0_lat" in p ? p.x0_lat : row.x0_lat, "x0_lon" in p ? p.x0_lon : row.x0_lon) : x0;
+      v0 = aimed(x0, target.q, row.speed0, "aim0" in p ? p.aim0 : row.aim0);
+    }
+    var sources = [target].concat(obstacles);
+    return { alpha: "alpha" in p ? p.alpha : row.alpha, mu: "mu" in p ? p.mu : row.mu, x0: x0, v0: v0,
+             target: target, obstacles: obstacles,
+             terms: sources.map(function (s) { return [s.q, coefficients(s.Ca, s.la, s.Cr, s.lr)]; }) };
+  }
+
+  function sphereRun(row, p) {
+    var scene = sphereScene(row, p), terms = scene.terms, alpha = scene.alpha, mu = scene.mu, h = row.h;
+    var steps = row.steps, n, j, names = ["step", "t", "x1", "x2", "x3", "v1", "v2", "v3"], cols = {};
+    names.forEach(function (k) { cols[k] = new Float64Array(steps + 1); });
+    var x = scene.x0.slice(), v = scene.v0.slice(), damp = 1.0 - h * mu;
+    for (n = 0; n <= steps; n++) {
+      cols.step[n] = n; cols.t[n] = n * h;
+      cols.x1[n] = x[0]; cols.x2[n] = x[1]; cols.x3[n] = x[2]; cols.v1[n] = v[0]; cols.v2[n] = v[1]; cols.v3[n] = v[2];
+      if (n === steps) { break; }
+      var f0 = 0.0, f1 = 0.0, f2 = 0.0;                    // eq 42
+      for (j = 0; j < terms.length; j++) {
+        var l = s2log(x, terms[j][0]), d = Math.sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+        if (d === 0.0) { continue; }
+        var k = slope(d, terms[j][1]) / d;
+        f0 += k * l[0]; f1 += k * l[1]; f2 += k * l[2];
+      }
+      var speed = Math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      var u = speed > 0.0 ? [alpha * (v[0] / speed) + f0, alpha * (v[1] / speed) + f1, alpha * (v[2] / speed) + f2] : [f0, f1, f2];
+      var y = s2exp(x, [h * v[0], h * v[1], h * v[2]]);    // eq 52
+      v = s2transport(x, y, [damp * v[0] + h * u[0], damp * v[1] + h * u[1], damp * v[2] + h * u[2]]);
+      x = y;
+      if (!isFinite(x[0] + x[1] + x[2] + v[0] + v[1] + v[2])) {
+        throw new Error("mvarp.compiled.trajectory: the state is not finite at step " + (n + 1));
+      }
+    }
+    return { columns: cols, scene: scene };
+  }
+
+  // ---------------------------------------------------------------- parameters: checked as varp checks them
+  function checked(spec, params) {
+    var row = spec.rows[params.experiment || spec.experiment];
+    if (!row) {
+      throw new Error("experiment " + pyRepr(String(params.experiment)) + " is not in data/" + spec.table + "; known: " +
+                      Object.keys(spec.rows).join(", "));
+    }
+    var out = {};
+    Object.keys(params).forEach(function (name) {
+      if (name === "experiment") { return; }
+      var s = spec.sliders.filter(function (x) { return x.name === name; })[0];
+      if (!s) {
+        throw new Error(pyRepr(name) + " is not a slider of the explorer; sliders: " +
+                        spec.sliders.map(function (x) { return x.name; }).join(", "));
+      }
+      out[name] = CHECKS[s.check](name + " (" + s.what + ")", params[name]);
+    });
+    return { row: row, values: out };
+  }
+
+  function run(spec, params) {
+    var c = checked(spec, params || {});
+    return (spec.model === "kelly" ? kellyRun : sphereRun)(c.row, c.values);
+  }
+
+  // ---------------------------------------------------------------- drawing (canvas 2D)
+  var COLOURS = { path: "#c0392b", target: "#0072B2", obstacle: "#8B4513", FR: "#0072B2", FL: "#E69F00", grid: "#ddd" };
+
+  function panel(canvas, box, xr, yr, title, xlabel, ylabel) {
+    var g = canvas.getContext("2d"), W = canvas.width, H = canvas.height;
+    var L = box[0] * W + 46, R = box[2] * W - 8, T = box[1] * H + 22, B = box[3] * H - 30;
+    g.strokeStyle = "#888"; g.lineWidth = 1; g.strokeRect(L, T, R - L, B - T);
+    g.fillStyle = "#222"; g.font = "15px sans-serif"; g.textAlign = "center";
+    g.fillText(title, (L + R) / 2, T - 7);
+    g.fillText(xlabel, (L + R) / 2, B + 26);
+    g.save(); g.translate(L - 34, (T + B) / 2); g.rotate(-Math.PI / 2); g.fillText(ylabel, 0, 0); g.restore();
+    g.font = "13px sans-serif";
+    g.fillText(xr[0].toPrecision(3), L, B + 13); g.fillText(xr[1].toPrecision(3), R, B + 13);
+    g.textAlign = "right"; g.fillText(yr[0].toPrecision(3), L - 3, B); g.fillText(yr[1].toPrecision(3), L - 3, T + 9);
+    return { g: g, X: function (v) { return L + (v - xr[0]) / (xr[1] - xr[0]) * (R - L); },
+             Y: function (v) { return B - (v - yr[0]) / (yr[1] - yr[0]) * (B - T); } };
+  }
+
+  function line(p, xs, ys, colour, every) {
+    var g = p.g, k;
+    g.strokeStyle = colour; g.lineWidth = 1.4; g.beginPath();
+    for (k = 0; k < xs.length; k += every) { if (k === 0) { g.moveTo(p.X(xs[k]), p.Y(ys[k])); } else { g.lineTo(p.X(xs[k]), p.Y(ys[k])); } }
+    g.lineTo(p.X(xs[xs.length - 1]), p.Y(ys[ys.length - 1]));
+    g.stroke();
+  }
+
+  function range(arrays, pad) {
+    var lo = Infinity, hi = -Infinity;
+    arrays.forEach(function (a) { for (var k = 0; k < a.length; k++) { if (a[k] < lo) { lo = a[k]; } if (a[k] > hi) { hi = a[k]; } } });
+    if (lo === hi) { lo -= 1; hi += 1; }
+    var m = (hi - lo) * (pad || 0.05);
+    return [lo - m, hi + m];
+  }
+
+  function drawKelly(canvas, out) {
+    var c = out.columns, s = out.scene, g = canvas.getContext("2d"), every = Math.max(1, Math.floor(c.t.length / 3000));
+    g.clearRect(0, 0, canvas.width, canvas.height);
+    var xs = [c.x, [s.target.x]].concat(s.obstacles.map(function (o) { return [o.x]; }));
+    var ys = [c.y, [s.target.y]].concat(s.obstacles.map(function (o) { return [o.y]; }));
+    var xr = range(xs, 0.08), yr = range(ys, 0.08), span = Math.max(xr[1] - xr[0], yr[1] - yr[0]);
+    var cx = (xr[0] + xr[1]) / 2, cy = (yr[0] + yr[1]) / 2;
+    var p = panel(canvas, [0, 0, 0.45, 1], [cx - span / 2, cx + span / 2], [cy - span / 2, cy + span / 2],
+                  "plan view", "x (m)", "y (m)");
+    s.obstacles.forEach(function (o) {
+      if (o.Cr > 0) {
+        p.g.strokeStyle = COLOURS.obstacle; p.g.setLineDash([4, 3]); p.g.beginPath();
+        p.g.arc(p.X(o.x), p.Y(o.y), Math.abs(p.X(o.x + o.lr) - p.X(o.x)), 0, TWO_PI); p.g.stroke(); p.g.setLineDash([]);
+      }
+      p.g.fillStyle = COLOURS.obstacle; p.g.fillRect(p.X(o.x) - 3, p.Y(o.y) - 3, 6, 6);
+    });
+    line(p, c.x, c.y, COLOURS.path, every);
+    p.g.fillStyle = "#000"; p.g.beginPath(); p.g.arc(p.X(s.start[0]), p.Y(s.start[1]), 4, 0, TWO_PI); p.g.fill();
+    p.g.fillStyle = COLOURS.target; p.g.beginPath(); p.g.arc(p.X(s.target.x), p.Y(s.target.y), 6, 0, TWO_PI); p.g.fill();
+    var tr = [c.t[0], c.t[c.t.length - 1]];
+    var q = panel(canvas, [0.45, 0, 1, 0.5], tr, range([c.FR, c.FL]), "fan thrusts (N): F_R blue, F_L orange", "t (s)", "N");
+    line(q, c.t, c.FL, COLOURS.FL, every); line(q, c.t, c.FR, COLOURS.FR, every);
+    var d = new Float64Array(c.t.length);
+    for (var k = 0; k < d.length; k++) { d[k] = Math.sqrt(Math.pow(c.x[k] - s.target.x, 2) + Math.pow(c.y[k] - s.target.y, 2)); }
+    var r = panel(canvas, [0.45, 0.5, 1, 1], tr, [0, range([d])[1]], "distance to the target", "t (s)", "m");
+    line(r, c.t, d, COLOURS.path, every);
+    return d;
+  }
+
+  function drawSphere(canvas, out) {
+    var c = out.columns, s = out.scene, g = canvas.getContext("2d"), every = Math.max(1, Math.floor(c.t.length / 3000));
+    g.clearRect(0, 0, canvas.width, canvas.height);
+    // orthographic view from the midpoint of the start and the target
+    var m = [s.x0[0] + s.target.q[0], s.x0[1] + s.target.q[1], s.x0[2] + s.target.q[2]];
+    var nm = Math.sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]) || 1;
+    var z = [m[0] / nm, m[1] / nm, m[2] / nm], up = Math.abs(z[2]) < 0.9 ? [0, 0, 1] : [1, 0, 0];
+    var e1 = [up[1] * z[2] - up[2] * z[1], up[2] * z[0] - up[0] * z[2], up[0] * z[1] - up[1] * z[0]];
+    var n1 = Math.sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]); e1 = [e1[0] / n1, e1[1] / n1, e1[2] / n1];
+    var e2 = [z[1] * e1[2] - z[2] * e1[1], z[2] * e1[0] - z[0] * e1[2], z[0] * e1[1] - z[1] * e1[0]];
+    function proj(x) { return [x[0] * e1[0] + x[1] * e1[1] + x[2] * e1[2], x[0] * e2[0] + x[1] * e2[1] + x[2] * e2[2],
+                               x[0] * z[0] + x[1] * z[1] + x[2] * z[2]]; }
+    var p = panel(canvas, [0, 0, 0.45, 1], [-1.05, 1.05], [-1.05, 1.05], "the sphere (front solid, back faded)", "", "");
+    p.g.strokeStyle = "#999"; p.g.beginPath(); p.g.arc(p.X(0), p.Y(0), p.X(1) - p.X(0), 0, TWO_PI); p.g.stroke();
+    var k, prev = null;
+    for (k = 0; k < c.t.length; k += every) {
+      var a = proj([c.x1[k], c.x2[k], c.x3[k]]);
+      if (prev) {
+        p.g.strokeStyle = a[2] >= 0 ? COLOURS.path : "rgba(192,57,43,0.25)"; p.g.lineWidth = 1.3;
+        p.g.beginPath(); p.g.moveTo(p.X(prev[0]), p.Y(prev[1])); p.g.lineTo(p.X(a[0]), p.Y(a[1])); p.g.stroke();
+      }
+      prev = a;
+    }
+    s.obstacles.forEach(function (o) { var a = proj(o.q); p.g.fillStyle = a[2] >= 0 ? COLOURS.obstacle : "rgba(139,69,19,0.3)";
+                                       p.g.fillRect(p.X(a[0]) - 3, p.Y(a[1]) - 3, 6, 6); });
+    var a0 = proj(s.x0), aq = proj(s.target.q);
+    p.g.fillStyle = "#000"; p.g.beginPath(); p.g.arc(p.X(a0[0]), p.Y(a0[1]), 4, 0, TWO_PI); p.g.fill();
+    p.g.fillStyle = COLOURS.target; p.g.beginPath(); p.g.arc(p.X(aq[0]), p.Y(aq[1]), 6, 0, TWO_PI); p.g.fill();
+    var d = new Float64Array(c.t.length);
+    for (k = 0; k < d.length; k++) { d[k] = s2dist([c.x1[k], c.x2[k], c.x3[k]], s.target.q); }
+    var tr = [c.t[0], c.t[c.t.length - 1]];
+    var r = panel(canvas, [0.45, 0, 1, 1], tr, [0, range([d])[1]], "distance to the target (rad)", "t (s)", "rad");
+    line(r, c.t, d, COLOURS.path, every);
+    return d;
+  }
+
+  // ---------------------------------------------------------------- the page
+  function summary(spec, d, out) {   // the explorers' summary line, in varp.explorers' words
+    var radius = spec.arrival_radius, c = out.columns, t = c.t, s = out.scene, k, j, text, nearest = Infinity;
+    for (k = 0; k < d.length; k++) { if (d[k] <= radius) { break; } }
+    if (spec.model === "kelly") {
+      text = k < d.length ? "reaches the target (within " + radius + " m) at t = " + t[k].toFixed(1) + " s"
+                          : "does not reach the target (within " + radius + " m) in " + t[t.length - 1] + " s";
+      s.obstacles.forEach(function (o) {
+        for (j = 0; j < t.length; j++) { nearest = Math.min(nearest, Math.sqrt(Math.pow(c.x[j] - o.x, 2) + Math.pow(c.y[j] - o.y, 2))); }
+      });
+      return text + (s.obstacles.length ? "; nearest an obstacle: " + nearest.toFixed(2) + " m" : "");
+    }
+    text = (k < d.length ? "reaches the target (within " + radius + " rad) at step " + k
+                         : "does not reach the target (within " + radius + " rad) in " + (d.length - 1) + " steps") +
+           "; distance at the end: " + d[d.length - 1].toFixed(2) + " rad";
+    s.obstacles.forEach(function (o) {
+      for (j = 0; j < t.length; j++) { nearest = Math.min(nearest, s2dist([c.x1[j], c.x2[j], c.x3[j]], o.q)); }
+    });
+    return text + (s.obstacles.length ? "; nearest an obstacle: " + nearest.toFixed(2) + " rad" : "");
+  }
+
+  function setUp(root) {
+    var spec = JSON.parse(document.getElementById(root.getAttribute("data-spec")).textContent);
+    var canvas = root.querySelector("canvas"), message = root.querySelector(".explorer-message");
+    var inputs = {}, values = {}, query = new URLSearchParams(window.location.search);
+    spec.sliders.forEach(function (s) {
+      var label = document.createElement("label"), input = document.createElement("input"), shown = document.createElement("output");
+      input.type = "range"; input.min = s.low; input.max = s.high; input.step = s.step; input.name = s.name;
+      input.value = s.value; label.textContent = s.label + " "; label.appendChild(input); label.appendChild(shown);
+      root.querySelector(".explorer-sliders").appendChild(label);
+      inputs[s.name] = { input: input, shown: shown };
+      if (query.has(s.name)) {      // a link's value: a number if it reads as one, else refused by name
+        var text = query.get(s.name);
+        values[s.name] = text.trim() !== "" && isFinite(Number(text)) ? Number(text) : text;
+      }
+    });
+    function show() {
+      Object.keys(inputs).forEach(function (n) {
+        var v = n in values ? values[n] : spec.sliders.filter(function (s) { return s.name === n; })[0].value;
+        inputs[n].shown.textContent = String(v);
+        var f = Number(v);
+        if (isFinite(f)) { inputs[n].input.value = f; }
+      });
+    }
+    function redraw() {
+      var started = performance.now(), params = Object.assign({ experiment: spec.experiment }, values);
+      show();
+      try {
+        var out = run(spec, params);
+        var d = (spec.model === "kelly" ? drawKelly : drawSphere)(canvas, out);
+        message.textContent = summary(spec, d, out);
+        message.className = "explorer-message";
+      } catch (err) {
+        canvas.getContext("2d").clearRect(0, 0, canvas.width, canvas.height);
+        message.textContent = "varp refuses this value: " + err.message;
+        message.className = "explorer-message explorer-refused";
+      }
+      var q = new URLSearchParams();
+      Object.keys(values).forEach(function (n) { q.set(n, values[n]); });
+      history.replaceState(null, "", window.location.pathname + (Object.keys(values).length ? "?" + q.toString() : ""));
+      root.setAttribute("data-redraws", String(Number(root.getAttribute("data-redraws") || 0) + 1));
+      root.setAttribute("data-redraw-ms", (performance.now() - started).toFixed(2));
+    }
+    Object.keys(inputs).forEach(function (n) {
+      inputs[n].input.addEventListener("input", function () { values[n] = Number(inputs[n].input.value); redraw(); });
+    });
+    root.querySelector(".explorer-reset").addEventListener("click", function () { values = {}; redraw(); });
+    redraw();
+  }
+
+  function packed(f64) {         // a column's float64 bytes, base64: the tests' compact form
+    var bytes = new Uint8Array(f64.buffer), text = "", k;
+    for (k = 0; k < bytes.length; k += 0x8000) { text += String.fromCharCode.apply(null, bytes.subarray(k, k + 0x8000)); }
+    return btoa(text);
+  }
+
+  window.varpExplorer = {
+    // the run's columns as arrays, named as varp's tables; with {packed: true}, each as base64 float64 bytes
+    run: function (params, options) {
+      var root = document.querySelector(".varp-explorer");
+      var spec = JSON.parse(document.getElementById(root.getAttribute("data-spec")).textContent);
+      var out = run(spec, params || {}), cols = {};
+      Object.keys(out.columns).forEach(function (k) {
+        cols[k] = options && options.packed ? packed(out.columns[k]) : Array.from(out.columns[k]);
+      });
+      return cols;
+    },
+    pyRepr: pyRepr
+  };
+
+  document.addEventListener("DOMContentLoaded", function () {
+    Array.prototype.forEach.call(document.querySelectorAll(".varp-explorer"), setUp);
+  });
+}());
