@@ -29,6 +29,12 @@ ROOT = Path(__file__).resolve().parents[2]
 SITE = Path(os.environ.get("VARP_SITE", ROOT / "build" / "html"))
 TOLERANCE = 1e-9
 RUN = "(p) => window.varpExplorer.run(p, {packed: true})"
+MOVE_ALPHA = """() => { const s = document.querySelector('input[name="alpha"]'); s.value = 0.5;
+                        s.dispatchEvent(new Event('input')); }"""
+# how many pixels of the canvas are drawn (not transparent)
+PIXELS = """() => { const c = document.querySelector('.varp-explorer canvas');
+  const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data; let n = 0;
+  for (let k = 3; k < d.length; k += 4) { if (d[k] > 0) { n++; } } return n; }"""
 EXPLORERS = {"kelly": KellyExplorer("fig03"), "sphere": SphereExplorer("fig17")}
 
 
@@ -135,25 +141,42 @@ def test_mu_and_the_aim_of_v0_on_s2_are_varps(pages):
 
 
 BAD = {"kelly": [{"alpha": 0.0}, {"alpha": -1.0}, {"la_T": 0.0}, {"Ca_T": -2.0}, {"lr_O": 0.0}, {"alpha": "abc"},
-                 {"start_x": 10.0, "start_y": 8.0}, {"start_x": 1e200}, {"beta": 9.0}],
-       "sphere": [{"alpha": 0.0}, {"la_T": 0.0}, {"lr_O": -1.0}, {"Cr_O": -0.5}]}
+                 {"alpha": "0x10"}, {"alpha": float("inf")}, {"start_x": 10.0, "start_y": 8.0}, {"start_x": 1e200},
+                 {"Ca_T": 1e99, "la_T": 1e-5}, {"beta": 9.0}],
+       "sphere": [{"alpha": 0.0}, {"la_T": 0.0}, {"lr_O": -1.0}, {"Cr_O": -0.5},
+                  {"x0_lon": -135.0}, {"x0_lon": 45.0}, {"x0_lon": 22.5}, {"Cr_O": 10.0, "lr_O": 0.01},
+                  {"Ca_T": 1e99, "la_T": 0.05}]}
 
 
 def python_message(model: str, values: dict) -> str:
-    if model == "sphere" and set(values) & {"mu", "aim0"}:
-        raise AssertionError("the S^2 explorer of varp has no mu or aim0 slider; compare with sphere_setup")
+    """varp's message for `values`, from its explorer (the path of data/ as the page writes it)."""
     with pytest.raises(ValueError) as err:
         EXPLORERS[model].run(**values)
-    return str(err.value)
+    return str(err.value).replace(str(ROOT) + "/", "")
+
+
+REFUSED = "(p) => { try { window.varpExplorer.run(p); return 'ran'; } catch (e) { return e.message; } }"
 
 
 @pytest.mark.parametrize("model", ["kelly", "sphere"])
 def test_a_refused_value_gets_varps_own_message(pages, model):
     page, _ = pages[model]
     for values in BAD[model]:
-        message = page.evaluate("(p) => { try { window.varpExplorer.run(p); return 'ran'; } "
-                                "catch (e) { return e.message; } }", values)
+        shown = {k: (None if v == float("inf") else v) for k, v in values.items()}   # JSON has no inf
+        if None in shown.values():
+            message = page.evaluate("(p) => { try { window.varpExplorer.run(Object.fromEntries(Object.entries(p)"
+                                    ".map(([k, v]) => [k, v === null ? Infinity : v]))); return 'ran'; } "
+                                    "catch (e) { return e.message; } }", shown)
+        else:
+            message = page.evaluate(REFUSED, shown)
         assert message == python_message(model, values), values
+
+
+def test_mu_on_s2_is_refused_as_varp_refuses_it(pages):
+    page, _ = pages["sphere"]
+    with pytest.raises(ValueError) as err:
+        sphere_setup("fig17", {"mu": 300.0})
+    assert page.evaluate(REFUSED, {"mu": 300.0}) == str(err.value)
 
 
 def test_a_slider_moved_redraws_and_the_address_carries_it(site):
@@ -162,10 +185,10 @@ def test_a_slider_moved_redraws_and_the_address_carries_it(site):
         root = page.locator(".varp-explorer")
         before = int(root.get_attribute("data-redraws"))
         first = page.locator(".explorer-message").text_content()
-        page.evaluate("""() => { const s = document.querySelector('input[name="alpha"]');
-                                 s.value = 0.5; s.dispatchEvent(new Event('input')); }""")
+        pixels = page.evaluate(PIXELS)
+        page.evaluate(MOVE_ALPHA)
         assert int(root.get_attribute("data-redraws")) == before + 1
-        assert float(root.get_attribute("data-redraw-ms")) >= 0.0
+        assert page.evaluate(PIXELS) != pixels and page.evaluate(PIXELS) > 0     # the canvas was drawn again
         assert parse_qs(urlsplit(page.url).query) == {"alpha": ["0.5"]}
         summary = KellyExplorer.summary(*EXPLORERS["kelly"].run(alpha=0.5))
         assert page.locator(".explorer-message").text_content() == summary != first
@@ -182,11 +205,16 @@ def test_a_link_opens_at_its_values_and_a_bad_one_shows_the_refusal(site):
         assert page.locator(".explorer-message").text_content() == \
             SphereExplorer.summary(*EXPLORERS["sphere"].run(alpha=4.0, x0_lat=20.0))
         assert not problems
-    with open_page(context, base + "explorer_kelly.html?la_T=0", base) as (page, problems):
-        shown = page.locator(".explorer-message")
-        assert shown.text_content() == "varp refuses this value: " + python_message("kelly", {"la_T": 0.0})
-        assert "explorer-refused" in shown.get_attribute("class")
-        assert not problems
+    for query, values in (("la_T=0", {"la_T": 0.0}), ("alpah=0.5", {"alpah": 0.5}), ("alpha=0x10", {"alpha": "0x10"}),
+                          ("alpha=1e400", {"alpha": float("inf")})):
+        with open_page(context, base + "explorer_kelly.html?" + query, base) as (page, problems):
+            shown = page.locator(".explorer-message")
+            assert shown.text_content() == ("varp refuses this value: " + python_message("kelly", values)
+                                            + " (the plot shows the caption's values)"), query
+            assert "explorer-refused" in shown.get_attribute("class")
+            assert page.evaluate(PIXELS) > 0                        # not a blank plot
+            assert urlsplit(page.url).query == query                # the link is kept as it was given
+            assert not problems
 
 
 def test_the_explorers_work_offline_from_file(site):
@@ -194,4 +222,7 @@ def test_the_explorers_work_offline_from_file(site):
     for model in ("kelly", "sphere"):
         with open_page(context, (SITE / f"explorer_{model}.html").resolve().as_uri(), "file://") as (page, problems):
             assert page.locator(".explorer-message").text_content().startswith("reaches the target")
+            page.evaluate(MOVE_ALPHA)
+            assert page.locator(".explorer-message").text_content() == \
+                type(EXPLORERS[model]).summary(*EXPLORERS[model].run(alpha=0.5))
             assert not problems

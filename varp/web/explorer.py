@@ -7,7 +7,7 @@ start, robot; `kelly_rows` / `sphere_rows`), the sliders of `varp.explorers` (na
 words and check of each, so that a refused value gets varp's message), and the page's text.
 
 >>> spec = explorer_spec("kelly")
->>> spec["experiment"], [s["name"] for s in spec["sliders"]], len(spec["rows"]) == len(kelly_rows())
+>>> spec["experiment"], spec["rows"]["fig03"]["sliders"], len(spec["rows"]) == len(kelly_rows())
 ('fig03', ['alpha', 'Ca_T', 'la_T', 'Cr_O', 'lr_O', 'start_x', 'start_y'], True)
 """
 
@@ -32,18 +32,19 @@ SPHERE_EXTRA = (Slider("mu", "μ (1/s)", 0.5, 10.0, 0.5, "μ, the friction, 1/s"
 #: What each page starts from: the caption's experiment, and its three things to try (notebooks 03, 04).
 PAGES = {
     "kelly": dict(experiment="fig03", title="Explorer: the Kelly robot of Fig 3",
-                  tries=["Move α from 0.2 to 0.5, the top of section 3.4's range: the robot arrives sooner and "
-                         "its orbit round the target widens (notebook 03, Fig 3's variants).",
-                         "Lower ℓ_r of the obstacle from 0.5 to 0.1 m: the bend round it comes later and sharper; "
-                         "set C_r to 0 and the robot flies straight through where it stood.",
-                         "Start the robot at x = 10, y = 8, on the obstacle itself: varp refuses the start, since "
-                         "the obstacle's repulsion has no direction there."]),
+                  tries=["Double α, from 0.2 to 0.4 (notebook 03, Try this 1): the robot cruises about twice as fast on "
+                         "its straight leg and reaches the target at t = 137 s instead of 220 s.",
+                         "Switch the target off, C_a = 0 (Try this 2): only α and the obstacle are left; nothing turns "
+                         "the robot towards the target, and it drives past it.",
+                         "Set the obstacle's ℓ_r from 0.5 m to 2 m, then C_r = 0 (Try this 3): the robot passes 4.34 m "
+                         "from the obstacle instead of 1.85 m, and with C_r = 0 it keeps its straight line, 1.42 m from it."]),
     "sphere": dict(experiment="fig17", title="Explorer: M-VARP on the sphere, Fig 17",
-                   tries=["Lower μ from 4 to 1: with less friction the agent overshoots and loops round the target "
-                          "(notebook 04 on the friction the paper does not give).",
-                          "Aim v0 90° off the target: the agent starts across the geodesic and curves back.",
-                          "Raise ℓ_r of the obstacle from 0.1 to 0.5 rad: the detour round it widens, and at "
-                          "large C_r the agent is held off the target."]),
+                   tries=["Switch the target off, C_a = 0 (notebook 04, Try this 1): past the obstacle the state runs on "
+                          "along a great circle at the speed α/μ = 0.5, and never reaches the target.",
+                          "Raise α from 2 to 4 (Try this 2): more self-propulsion than the pit can hold carries the state "
+                          "away; it comes no nearer the target than 0.45 rad.",
+                          "Start at the antipode, longitude −135° (Try this 3): varp refuses it, since the direction of "
+                          "the target, from which v0 is aimed, does not exist there; one degree away it runs."]),
 }
 
 
@@ -62,37 +63,44 @@ def _sphere_row(p: str, rows: dict) -> dict:
     source = lambda o: dict(q=[float(c) for c in o.position], Ca=o.Ca, la=o.la, Cr=o.Cr, lr=o.lr)   # noqa: E731
     return dict(figure=p, alpha=s.alpha, mu=s.mu, steps=s.steps, h=s.h, x0=[float(c) for c in s.x0],
                 v0=[float(c) for c in s.v0], x0_lat=s.row["x0_lat"], x0_lon=s.row["x0_lon"], speed0=s.row["speed0"],
-                aim0=s.row["aim0"], target=source(s.target), obstacles=[source(o) for o in s.obstacles])
+                aim0=s.row["aim0"], target_lat=s.row["target_lat"], target_lon=s.row["target_lon"], target=source(s.target), obstacles=[source(o) for o in s.obstacles])
+
+
+def _slider(s: Slider) -> dict:
+    return dict(name=s.name, label=s.label, low=s.low, high=s.high, step=s.step, what=s.what, check=CHECK_NAMES[s.check])
 
 
 def explorer_spec(model: str) -> dict:
     """What the page of `model` ("kelly" or "sphere") embeds: every row of its table as varp builds it,
-    the caption's experiment the page starts from, and the sliders (at that row's values).
+    with the sliders varp's explorer gives that row (`varp.explorers`: C_r, l_r are the obstacles' where
+    it has obstacles, else the target's) and their values; the slider definitions; and the caption's
+    experiment the page starts from.
 
     >>> spec = explorer_spec("sphere")
-    >>> [s["name"] for s in spec["sliders"]][-2:], spec["sliders"][0]["check"], spec["arrival_radius"]
+    >>> spec["rows"]["fig17"]["sliders"][-2:], spec["sliders"]["alpha"]["check"], spec["arrival_radius"]
     (['mu', 'aim0'], 'positive', 0.1)
+    >>> explorer_spec("kelly")["rows"]["fig02"]["sliders"][3:5]         # no obstacles: the target's C_r, l_r
+    ['Cr_T', 'lr_T']
     """
     if model not in PAGES:
         raise ValueError(f"model must be one of {sorted(PAGES)}, got {model!r}")
-    first = PAGES[model]["experiment"]
+    sliders, rows = {}, {}
     if model == "kelly":
-        rows = kelly_rows()
-        ex = kelly_explorer.KellyExplorer(first)
-        out = dict(model="kelly", table="kelly_experiments.csv", arrival_radius=kelly_explorer.ARRIVAL_RADIUS,
-                   rows={e: _kelly_row(e, rows) for e in rows})
-        sliders, defaults = ex.sliders, ex.defaults
+        table = kelly_rows()
+        out = dict(model="kelly", table="kelly_experiments.csv", arrival_radius=kelly_explorer.ARRIVAL_RADIUS)
+        for e in table:
+            ex = kelly_explorer.KellyExplorer(e)
+            rows[e] = dict(_kelly_row(e, table), experiment=e, sliders=[s.name for s in ex.sliders], values=ex.defaults)
+            sliders.update({s.name: _slider(s) for s in ex.sliders})
     else:
-        rows = sphere_rows()
-        ex = sphere_explorer.SphereExplorer(first)
-        out = dict(model="sphere", table="sphere_experiments.csv", arrival_radius=sphere_explorer.ARRIVAL_RADIUS,
-                   rows={p: _sphere_row(p, rows) for p in rows})
-        sliders = ex.sliders + SPHERE_EXTRA
-        defaults = {**ex.defaults, "mu": rows[first]["mu"], "aim0": rows[first]["aim0"]}
-    out["experiment"] = first
-    out["sliders"] = [dict(name=s.name, label=s.label, low=s.low, high=s.high, step=s.step, what=s.what,
-                           check=CHECK_NAMES[s.check], value=defaults[s.name]) for s in sliders]
-    return out
+        table = sphere_rows()
+        out = dict(model="sphere", table="sphere_experiments.csv", arrival_radius=sphere_explorer.ARRIVAL_RADIUS)
+        for p in table:
+            ex = sphere_explorer.SphereExplorer(p)
+            rows[p] = dict(_sphere_row(p, table), experiment=p, sliders=[s.name for s in ex.sliders + SPHERE_EXTRA],
+                           values={**ex.defaults, "mu": table[p]["mu"], "aim0": table[p]["aim0"]})
+            sliders.update({s.name: _slider(s) for s in ex.sliders + SPHERE_EXTRA})
+    return dict(out, experiment=PAGES[model]["experiment"], rows=rows, sliders=sliders)
 
 
 def explorer_page(model: str) -> str:

@@ -23,7 +23,7 @@
 
   // ---------------------------------------------------------------- messages, as varp's checks word them
   function pyRepr(x) {            // Python's repr of a float (or of a string, quoted)
-    if (typeof x === "string") { return "'" + x + "'"; }
+    if (typeof x === "string") { return pyString(x); }
     if (typeof x !== "number") { return String(x); }
     if (isNaN(x)) { return "nan"; }
     if (!isFinite(x)) { return x > 0 ? "inf" : "-inf"; }
@@ -36,7 +36,34 @@
     return /[.e]/.test(s) ? s : s + ".0";
   }
 
+  function pyString(text) {       // Python's repr of a str
+    var quote = text.indexOf("'") >= 0 && text.indexOf('"') < 0 ? '"' : "'";
+    return quote + text.replace(/\\/g, "\\\\").replace(new RegExp(quote, "g"), "\\" + quote) + quote;
+  }
+
+  function pyList(v) { return "[" + Array.prototype.map.call(v, pyRepr).join(", ") + "]"; }
+
+  function fmtG(x, p) {            // Python's format(x, ".<p>g")
+    if (!isFinite(x)) { return isNaN(x) ? "nan" : (x > 0 ? "inf" : "-inf"); }
+    if (x === 0) { return "0"; }
+    var parts = x.toExponential(p - 1).split("e"), e = Number(parts[1]);
+    if (e < -4 || e >= p) {
+      return parts[0].replace(/\.?0+$/, "") + "e" + (e < 0 ? "-" : "+") + (Math.abs(e) < 10 ? "0" : "") + Math.abs(e);
+    }
+    return x.toFixed(Math.max(0, p - 1 - e)).replace(/(\.\d*?)0+$/, "$1").replace(/\.$/, "");
+  }
+
+  function pyFloat(text) {         // Python's float(text) of a link's value, or the text if it is none
+    var t = text.trim();
+    if (/^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i.test(t)) { return Number(t); }
+    if (/^[+-]?(inf|infinity)$/i.test(t)) { return t[0] === "-" ? -Infinity : Infinity; }
+    if (/^[+-]?nan$/i.test(t)) { return NaN; }
+    return text;
+  }
+
   var MAX_MAGNITUDE = 1e100;      // varp.checks.MAX_MAGNITUDE
+  var MAX_SPHERE_STEP = 2.5;       // varp.mvarp.model.MAX_SPHERE_STEP
+  var ANTIPODAL_TOL = 1e-6;        // varp.manifolds.Sphere's antipodal_tol
 
   function number(name, value) {  // what varp.checks.finite_real accepts: a number, not text or a flag
     if (typeof value !== "number") {
@@ -73,6 +100,16 @@
     return [onA ? C_a / la : 0.0, la, onR ? -C_r / lr : 0.0, lr];
   }
 
+  function checkMagnitudes(s, names, where) {      // varp.potentials.check_magnitudes, for the slope's overflow
+    [["Ca", "la", 0, 1], ["Cr", "lr", 2, 3]].forEach(function (c) {
+      var C = s[c[0]], l = s[c[1]];
+      if (C !== 0 && l > 0 && !(Math.abs(C / l) <= MAX_MAGNITUDE)) {
+        throw new Error(where + names[c[2]] + " / " + names[c[3]] + " = " + pyRepr(C) + " / " + pyRepr(l) + " is beyond 1e+100: " +
+                        "the slope of the potential would overflow");
+      }
+    });
+  }
+
   function slope(d, k) {                          // varp.potentials.slope
     return k[0] * Math.exp(-d / k[1]) + k[2] * Math.exp(-d / k[3]);
   }
@@ -83,7 +120,9 @@
     ["Ca_T", "la_T", "Cr_T", "lr_T"].forEach(function (n) { if (n in p) { target[n.slice(0, 2)] = p[n]; } });
     ["Cr_O", "lr_O"].forEach(function (n) { if (n in p) { obstacles.forEach(function (o) { o[n.slice(0, 2)] = p[n]; }); } });
     var start = ["start_x" in p ? p.start_x : row.start[0], "start_y" in p ? p.start_y : row.start[1]];
-    var sources = [target].concat(obstacles);
+    var sources = [target].concat(obstacles), where = "data/kelly_experiments.csv (experiment " + row.experiment + "): ";
+    checkMagnitudes(target, ["Ca_T", "la_T", "Cr_T", "lr_T"], where);            // varp.kelly.setups.kelly_setup
+    obstacles.forEach(function (o) { checkMagnitudes(o, ["Ca_O", "la_O", "Cr_O", "lr_O"], where); });
     sources.forEach(function (s, j) {      // varp.kelly.model.check_start
       if (s.Cr > 0 && start[0] === s.x && start[1] === s.y) {
         throw new Error("start (" + pyRepr(start[0]) + ", " + pyRepr(start[1]) + ") is inside obstacle sources[" + j +
@@ -149,6 +188,15 @@
     return [g * w0, g * w1, g * w2];
   }
 
+  function s2logChecked(x, y) {     // Sphere(2).log: refused for antipodal points
+    var s = Math.sqrt(Math.pow(y[0] + x[0], 2) + Math.pow(y[1] + x[1], 2) + Math.pow(y[2] + x[2], 2));
+    if (s < ANTIPODAL_TOL) {
+      throw new Error("Sphere(2).log is undefined for antipodal points: x = " + pyList(x) + " and y = " + pyList(y) +
+                      " have |x + y| = " + fmtG(s, 3) + " < 1e-06, so the geodesic joining them is not unique");
+    }
+    return s2log(x, y);
+  }
+
   function s2transport(x, y, v) {
     var f = (y[0] * v[0] + y[1] * v[1] + y[2] * v[2]) / (1.0 + (x[0] * y[0] + x[1] * y[1] + x[2] * y[2]));
     return [v[0] - (x[0] + y[0]) * f, v[1] - (x[1] + y[1]) * f, v[2] - (x[2] + y[2]) * f];
@@ -165,7 +213,7 @@
   }
 
   function aimed(x, q, speed, angleDeg) {                 // varp.manifolds.aimed_velocity on S^2
-    var t = s2log(x, q), n = Math.sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    var t = s2logChecked(x, q), n = Math.sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
     if (n === 0.0) {
       throw new Error("target coincides with x = [" + x.map(pyRepr).join(", ") + "] (start 0): no direction to aim at");
     }
@@ -179,14 +227,53 @@
     var target = Object.assign({}, row.target), obstacles = row.obstacles.map(function (o) { return Object.assign({}, o); });
     ["Ca_T", "la_T", "Cr_T", "lr_T"].forEach(function (n) { if (n in p) { target[n.slice(0, 2)] = p[n]; } });
     ["Cr_O", "lr_O"].forEach(function (n) { if (n in p) { obstacles.forEach(function (o) { o[n.slice(0, 2)] = p[n]; }); } });
-    var x0 = row.x0, v0 = row.v0;
+    var where = "data/sphere_experiments.csv (panel " + row.experiment + ")";
+    checkMagnitudes(target, ["Ca_T", "la_T", "Cr_T", "lr_T"], where + ": ");     // varp.mvarp.setups.sphere_setup
+    obstacles.forEach(function (o) { checkMagnitudes(o, ["Ca_O", "la_O", "Cr_O", "lr_O"], where + ": "); });
+    var x0 = row.x0, v0 = row.v0, lat = "x0_lat" in p ? p.x0_lat : row.x0_lat, lon = "x0_lon" in p ? p.x0_lon : row.x0_lon;
     if ("x0_lat" in p || "x0_lon" in p || "aim0" in p) {
-      x0 = "x0_lat" in p || "x0_lon" in p ? latlon("x0_lat" in p ? p.x0_lat : row.x0_lat, "x0_lon" in p ? p.x0_lon : row.x0_lon) : x0;
-      v0 = aimed(x0, target.q, row.speed0, "aim0" in p ? p.aim0 : row.aim0);
+      x0 = "x0_lat" in p || "x0_lon" in p ? latlon(lat, lon) : x0;
+      try {
+        v0 = aimed(x0, target.q, row.speed0, "aim0" in p ? p.aim0 : row.aim0);
+      } catch (err) {
+        throw new Error(where + ": the target (target_lat, target_lon) = (" + pyRepr(row.target_lat) + ", " +
+                        pyRepr(row.target_lon) + ") is antipodal to the start (x0_lat, x0_lon) = (" + pyRepr(lat) + ", " +
+                        pyRepr(lon) + "): " + err.message);
+      }
     }
-    var sources = [target].concat(obstacles);
-    return { alpha: "alpha" in p ? p.alpha : row.alpha, mu: "mu" in p ? p.mu : row.mu, x0: x0, v0: v0,
-             target: target, obstacles: obstacles,
+    var alpha = "alpha" in p ? p.alpha : row.alpha, mu = "mu" in p ? p.mu : row.mu, h = row.h;
+    if (h >= 2.0 / mu) {                                   // varp.mvarp.model.check_run
+      throw new Error("h = " + pyRepr(h) + " is at or beyond the stability limit of eq 52 (and of the Heun step): the " +
+                      "friction term alone makes the velocity grow unless h < 2/mu: " + fmtG(2.0 / mu, 4));
+    }
+    var sources = [target].concat(obstacles), pulls = [], F = alpha;
+    sources.forEach(function (src, j) {                    // varp.mvarp.model.check_resolution
+      [["Ca", "la"], ["Cr", "lr"]].forEach(function (c) {
+        if (src[c[0]]) { pulls.push([Math.abs(src[c[0]]) / src[c[1]], j, c[0], src[c[0]], c[1], src[c[1]]]); }
+      });
+    });
+    pulls.forEach(function (q) { F += q[0]; });
+    var speed = Math.sqrt(v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2]);
+    var contraction = Math.min(h * mu, 2.0 - h * mu), V = contraction > 0.0 ? Math.max(speed, h * F / contraction) : Infinity;
+    if (h * V > MAX_SPHERE_STEP) {
+      var top = pulls.reduce(function (a, b) { return (b[0] > a[0] || (b[0] === a[0] && b[1] > a[1])) ? b : a; }, pulls[0]);
+      throw new Error("h = " + pyRepr(h) + " is too coarse for these forces on Sphere(2): the speed can reach max(|v0| = " +
+                      fmtG(speed, 3) + ", h F/(1 - |1 - h mu|)) = " + fmtG(V, 3) + ", with F = alpha + sum C/l = " + fmtG(F, 3) +
+                      " (alpha = " + pyRepr(alpha) + (top ? "; the largest pull is sources[" + top[1] + "] (" + top[2] + " = " +
+                      pyRepr(top[3]) + ", " + top[4] + " = " + pyRepr(top[5]) + ")" : "") + "), so one step could span h V = " +
+                      fmtG(h * V, 3) + " rad, more than 2.5 rad; use a smaller h, or a smaller alpha, C or speed");
+    }
+    sources.forEach(function (src, i) {                    // varp.mvarp.model.check_start
+      try { s2logChecked(x0, src.q); } catch (err) {
+        throw new Error("sources[" + i + "].position = " + pyList(src.q) + " cannot be reached from x0 = " + pyList(x0) +
+                        ": " + err.message);
+      }
+      if (src.Cr > 0 && s2dist(x0, src.q) === 0.0) {
+        throw new Error("x0 = " + pyList(x0) + " sits on obstacle sources[" + i + "] (distance 0), where its repulsion has " +
+                        "no direction");
+      }
+    });
+    return { alpha: alpha, mu: mu, x0: x0, v0: v0, target: target, obstacles: obstacles,
              terms: sources.map(function (s) { return [s.q, coefficients(s.Ca, s.la, s.Cr, s.lr)]; }) };
   }
 
@@ -225,13 +312,13 @@
       throw new Error("experiment " + pyRepr(String(params.experiment)) + " is not in data/" + spec.table + "; known: " +
                       Object.keys(spec.rows).join(", "));
     }
-    var out = {};
+    var out = {}, sliders = row.sliders.map(function (n) { return spec.sliders[n]; });
     Object.keys(params).forEach(function (name) {
       if (name === "experiment") { return; }
-      var s = spec.sliders.filter(function (x) { return x.name === name; })[0];
+      var s = sliders.filter(function (x) { return x.name === name; })[0];
       if (!s) {
         throw new Error(pyRepr(name) + " is not a slider of the explorer; sliders: " +
-                        spec.sliders.map(function (x) { return x.name; }).join(", "));
+                        sliders.map(function (x) { return x.name; }).join(", "));
       }
       out[name] = CHECKS[s.check](name + " (" + s.what + ")", params[name]);
     });
@@ -366,49 +453,62 @@
   function setUp(root) {
     var spec = JSON.parse(document.getElementById(root.getAttribute("data-spec")).textContent);
     var canvas = root.querySelector("canvas"), message = root.querySelector(".explorer-message");
-    var inputs = {}, values = {}, query = new URLSearchParams(window.location.search);
-    spec.sliders.forEach(function (s) {
-      var label = document.createElement("label"), input = document.createElement("input"), shown = document.createElement("output");
+    var inputs = {}, values = {}, query = new URLSearchParams(window.location.search), drawn = false;
+    // a link's values: every name is kept, and checked when the run is (an unknown one is refused by name)
+    var texts = {};                // the link's own words, written back as they were given
+    query.forEach(function (text, name) { values[name] = name === "experiment" ? text : pyFloat(text); texts[name] = text; });
+    var experiment = typeof values.experiment === "string" && values.experiment in spec.rows ? values.experiment : spec.experiment;
+    var row = spec.rows[experiment];
+    row.sliders.forEach(function (name) {
+      var s = spec.sliders[name], label = document.createElement("label"), input = document.createElement("input");
+      var shown = document.createElement("output");
       input.type = "range"; input.min = s.low; input.max = s.high; input.step = s.step; input.name = s.name;
-      input.value = s.value; label.textContent = s.label + " "; label.appendChild(input); label.appendChild(shown);
+      input.value = row.values[name]; label.textContent = s.label + " "; label.appendChild(input); label.appendChild(shown);
       root.querySelector(".explorer-sliders").appendChild(label);
-      inputs[s.name] = { input: input, shown: shown };
-      if (query.has(s.name)) {      // a link's value: a number if it reads as one, else refused by name
-        var text = query.get(s.name);
-        values[s.name] = text.trim() !== "" && isFinite(Number(text)) ? Number(text) : text;
-      }
+      inputs[name] = { input: input, shown: shown };
     });
     function show() {
       Object.keys(inputs).forEach(function (n) {
-        var v = n in values ? values[n] : spec.sliders.filter(function (s) { return s.name === n; })[0].value;
-        inputs[n].shown.textContent = String(v);
-        var f = Number(v);
-        if (isFinite(f)) { inputs[n].input.value = f; }
+        var v = n in values ? values[n] : row.values[n];
+        inputs[n].shown.textContent = typeof v === "number" ? String(v) : pyRepr(v);
+        if (typeof v === "number" && isFinite(v)) { inputs[n].input.value = v; }
       });
     }
+    function count(name) { root.setAttribute(name, String(Number(root.getAttribute(name) || 0) + 1)); }
     function redraw() {
-      var started = performance.now(), params = Object.assign({ experiment: spec.experiment }, values);
+      var started = performance.now(), params = Object.assign({ experiment: experiment }, values);
       show();
       try {
         var out = run(spec, params);
         var d = (spec.model === "kelly" ? drawKelly : drawSphere)(canvas, out);
         message.textContent = summary(spec, d, out);
         message.className = "explorer-message";
+        drawn = true;
+        count("data-redraws");
       } catch (err) {
-        canvas.getContext("2d").clearRect(0, 0, canvas.width, canvas.height);
-        message.textContent = "varp refuses this value: " + err.message;
+        // the plot stays the last run varp accepted (the caption's, if none was yet), and says so
+        var kept = drawn ? "the plot shows the last values it accepted" : "the plot shows the caption's values";
+        if (!drawn) {
+          (spec.model === "kelly" ? drawKelly : drawSphere)(canvas, run(spec, { experiment: spec.experiment }));
+          drawn = true;
+        }
+        message.textContent = "varp refuses this value: " + err.message + " (" + kept + ")";
         message.className = "explorer-message explorer-refused";
+        count("data-refusals");
       }
       var q = new URLSearchParams();
-      Object.keys(values).forEach(function (n) { q.set(n, values[n]); });
+      Object.keys(values).forEach(function (n) { q.set(n, n in texts ? texts[n] : values[n]); });
       history.replaceState(null, "", window.location.pathname + (Object.keys(values).length ? "?" + q.toString() : ""));
-      root.setAttribute("data-redraws", String(Number(root.getAttribute("data-redraws") || 0) + 1));
       root.setAttribute("data-redraw-ms", (performance.now() - started).toFixed(2));
     }
     Object.keys(inputs).forEach(function (n) {
-      inputs[n].input.addEventListener("input", function () { values[n] = Number(inputs[n].input.value); redraw(); });
+      inputs[n].input.addEventListener("input", function () {
+        values[n] = Number(inputs[n].input.value);
+        delete texts[n];
+        redraw();
+      });
     });
-    root.querySelector(".explorer-reset").addEventListener("click", function () { values = {}; redraw(); });
+    root.querySelector(".explorer-reset").addEventListener("click", function () { values = {}; texts = {}; redraw(); });
     redraw();
   }
 
