@@ -169,6 +169,17 @@ def coefficient_of_variation(a) -> float:
     return float(a.std() / m) if m > 0 else math.inf
 
 
+def outside_share(F, low: float, high: float) -> float:
+    """The share of steps (of robot-steps, for a fleet's (steps, robots, 2)) in which a fan's thrust
+    (the last axis) lies outside [low, high]: how often fans limited to it could not give it.
+
+    >>> outside_share([[0.1, 0.2], [-0.2, 0.2], [1.0, 5.0], [0.3, 0.1]], 0.0, 4.5)
+    0.5
+    """
+    F = np.asarray(F, dtype=float)
+    return float(((F < low) | (F > high)).any(axis=-1).mean())
+
+
 def wanted(names, known: tuple):
     """`names` checked against the `known` metrics, as a set (None: all of them), and a test
     want(*some) -> whether any of `some` is asked for."""

@@ -7,7 +7,6 @@ Run with `make test-html`, beside tests/browser/test_site.py.
 """
 
 import base64
-import os
 from pathlib import Path
 from urllib.parse import parse_qs, urlsplit
 
@@ -23,10 +22,9 @@ from varp.mvarp.setups import sphere_rows, sphere_setup
 from varp.paths import DATA
 from varp.tables import read_settings
 from varp.trajectory import arrival_index, distance_to
-from varp.web.browser import chromium, open_page, serve
+from varp.web.browser import SITE, open_page
 
 ROOT = Path(__file__).resolve().parents[2]
-SITE = Path(os.environ.get("VARP_SITE", ROOT / "build" / "html"))
 TOLERANCE = 1e-9
 RUN = "(p) => window.varpExplorer.run(p, {packed: true})"
 MOVE_ALPHA = """() => { const s = document.querySelector('input[name="alpha"]'); s.value = 0.5;
@@ -36,14 +34,6 @@ PIXELS = """() => { const c = document.querySelector('.varp-explorer canvas');
   const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data; let n = 0;
   for (let k = 3; k < d.length; k += 4) { if (d[k] > 0) { n++; } } return n; }"""
 EXPLORERS = {"kelly": KellyExplorer("fig03"), "sphere": SphereExplorer("fig17")}
-
-
-@pytest.fixture(scope="module")
-def site():
-    if not (SITE / "explorer_kelly.html").is_file():
-        pytest.fail(f"{SITE}: no built explorers; run `make html` (or `make test-html`)")
-    with serve(SITE) as base, chromium() as context:
-        yield context, base
 
 
 @pytest.fixture(scope="module")

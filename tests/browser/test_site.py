@@ -5,7 +5,6 @@ ids) that exist; the gallery's maths is typeset; the claims page filters and sor
 Run with `make test-html` (it builds the site first); plain `make test` does not collect this folder.
 """
 
-import os
 import re
 from functools import lru_cache
 from pathlib import Path
@@ -13,10 +12,9 @@ from urllib.parse import unquote, urldefrag, urljoin, urlsplit
 
 import pytest
 
-from varp.web.browser import chromium, html_pages, open_page, serve
+from varp.web.browser import SITE, html_pages, open_page
 
 ROOT = Path(__file__).resolve().parents[2]
-SITE = Path(os.environ.get("VARP_SITE", ROOT / "build" / "html"))
 PAGES = html_pages(SITE) if (SITE / "index.html").is_file() else ["index.html"]
 # Every href and src of the page, as written and as the browser resolves it.
 LINKS = """() => Array.from(document.querySelectorAll("[href], [src]"), el => {
@@ -28,15 +26,6 @@ VISIBLE_ROWS = """() => Array.from(document.querySelectorAll("#claims tbody tr")
   .filter(row => !row.hidden && row.offsetParent !== null).map(row => row.textContent)"""
 FIRST_CELLS = """(column) => Array.from(document.querySelectorAll("#claims tbody tr"),
   row => row.cells[column].textContent)"""
-
-
-@pytest.fixture(scope="module")
-def site():
-    """(browser context, base URL) of the built site, served locally."""
-    if not (SITE / "index.html").is_file():
-        pytest.fail(f"{SITE}: no built site; run `make html` (or `make test-html`)")
-    with serve(SITE) as base, chromium() as context:
-        yield context, base
 
 
 @lru_cache(maxsize=None)

@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-from ..trajectory import arrival_index, distance_to, lateral_deviation, turns_about, wanted
+from ..trajectory import arrival_index, distance_to, lateral_deviation, outside_share, turns_about, wanted
 from ..manifolds import Sphere
 from ..mvarp import fleet as mvarp_fleet
 from ..swarm.model import angular_momentum
@@ -87,8 +87,7 @@ def metrics(run, setup, settings: dict, names=None) -> dict:
         tail = slice(len(t) - max(2, len(t) // 10), len(t))
         out["M"] = float(np.mean(angular_momentum(Z[tail], V[tail]))) if n > 1 else NAN
     limit = setup.row["fan_limit"]
-    outside = (F < 0.0) | (F > limit)
-    out["thrust_outside_limits_share"] = float(outside.any(axis=2).mean())
+    out["thrust_outside_limits_share"] = outside_share(F, 0.0, limit)
     out["max_thrust"] = float(F.max())
     out["min_thrust"] = float(F.min())
     out["max_excess"] = float(max(F.max() - limit, -F.min(), 0.0))

@@ -38,13 +38,14 @@ import pandas as pd
 from .. import claims as C
 from ..batch import map_tasks
 from ..checks import choice, finite_real, positive, whole_number
-from ..paths import DATA
+from ..paths import DATA, SETTINGS
 from ..tables import read_settings, read_table
 from ..kelly import model as kelly_model
 from ..kelly.compiled import trajectory
 from ..kelly.metrics import metrics as kelly_metrics
 from ..kelly.sensing import Camera
 from ..kelly.setups import kelly_rows, kelly_setup, scene_overrides
+from ..trajectory import outside_share
 from ..fleets import metrics as fleet_metrics
 from ..fleets.setups import fleet_rows, fleet_setup
 from . import support as S
@@ -52,7 +53,6 @@ from . import support as S
 ROBOT_TABLE = DATA / "robot_experiments.csv"
 ROBOT_CLAIMS = DATA / "robot_claims.csv"
 ROBOT_SUPPORT = DATA / "robot_support.csv"
-SETTINGS = DATA / "metric_settings.csv"
 CAMERA = ("camera_hz", "latency", "sigma_xy", "sigma_theta", "camera_seed")
 FLOOR = ("floor_width", "floor_depth", "floor_margin")
 ROBOT_SCHEMA = {"label": "str", "short": "str", "F_min": "floats", "F_max": "floats", "allocation": "str",
@@ -97,7 +97,7 @@ class Machine:
         >>> s.fan_limits, s.allocation, round(s.target.position[0], 6), round(s.target.la, 6)
         ((0.0, 4.5), 'torque_first', 5.5, 1.875)
         """
-        rows = kelly_rows() if rows is None else rows
+        rows = _shared()[0] if rows is None else rows
         base = kelly_setup(experiment, overrides, rows=rows)
         if self.floor is not None:
             base = kelly_setup(experiment, {**(overrides or {}), **floor_scene(base.row, *self.floor)}, rows=rows)
@@ -139,6 +139,12 @@ def robot_machines(path=ROBOT_TABLE) -> dict:
     return out
 
 
+def _scene_points(row: dict) -> tuple[list, list]:
+    """The x's and the y's of a Kelly row's scene: its start, its target and its obstacles."""
+    return ([row["start_x"], row["target_x"], *row["obstacles_x"]],
+            [row["start_y"], row["target_y"], *row["obstacles_y"]])
+
+
 def floor_scale(row: dict, width: float, depth: float, margin: float) -> float:
     """The factor s that fits a Kelly row's scene (start, target, obstacles) on a floor `width` x `depth`
     m with `margin` m to spare at every edge: the largest s with the scaled box inside.
@@ -146,8 +152,7 @@ def floor_scale(row: dict, width: float, depth: float, margin: float) -> float:
     >>> floor_scale(kelly_rows()["fig03"], 6.5, 7.0, 1.0)      # a 12 m x 12 m scene on 4.5 m x 5 m
     0.375
     """
-    xs = [row["start_x"], row["target_x"], *row["obstacles_x"]]
-    ys = [row["start_y"], row["target_y"], *row["obstacles_y"]]
+    xs, ys = _scene_points(row)
     room_x, room_y = width - 2.0 * margin, depth - 2.0 * margin
     if room_x <= 0 or room_y <= 0:
         raise ValueError(f"floor_margin = {margin!r} leaves no room on a floor of {width!r} m x {depth!r} m")
@@ -165,8 +170,7 @@ def floor_scene(row: dict, width: float, depth: float, margin: float) -> dict:
     (1.0, 1.25, 5.5, 1.875, '0.1875', 1.5)
     """
     s = floor_scale(row, width, depth, margin)
-    xs = [row["start_x"], row["target_x"], *row["obstacles_x"]]
-    ys = [row["start_y"], row["target_y"], *row["obstacles_y"]]
+    xs, ys = _scene_points(row)
     cx, cy = 0.5 * (max(xs) + min(xs)), 0.5 * (max(ys) + min(ys))
     X = lambda x: 0.5 * width + s * (x - cx)     # noqa: E731
     Y = lambda y: 0.5 * depth + s * (y - cy)     # noqa: E731
@@ -213,15 +217,12 @@ def as_exerted(run: pd.DataFrame) -> pd.DataFrame:
     return run.assign(FR=run["FR_applied"], FL=run["FL_applied"])
 
 
-def fan_excess_share(run: pd.DataFrame, F_max: float) -> float:
-    """The share of steps in which a fan pushes outside [0, F_max] (eqs 22-23's thrusts on ideal fans,
-    the applied ones otherwise): the metric of `within_fan_limits`.
-
-    >>> fan_excess_share(pd.DataFrame({"FR": [0.1, -0.2, 1.0, 0.3], "FL": [0.2, 0.2, 5.0, 0.1]}), 4.5)
-    0.5
-    """
-    F = run[["FR", "FL"]].to_numpy()
-    return float(((F < 0.0) | (F > F_max)).any(axis=1).mean())
+@lru_cache(maxsize=None)
+def _shared() -> tuple:
+    """What every run and draw of the study reads, read once per process: the Kelly table's rows, the
+    machines, the Kelly metric settings and the narrow priors of models kelly and robot."""
+    return (kelly_rows(), robot_machines(), read_settings(SETTINGS, "kelly"),
+            S.read_priors("kelly", prior="narrow"), S.read_priors("robot", prior="narrow"))
 
 
 @lru_cache(maxsize=None)
@@ -252,19 +253,18 @@ def claims_on(machine: Machine) -> list[dict]:
     return out
 
 
-def measured(machine: Machine, experiment: str, overrides: dict | None = None, names=None,
-             rows: dict | None = None) -> tuple:
+def measured(machine: Machine, experiment: str, overrides: dict | None = None, names=None) -> tuple:
     """(run as exerted, set-up, metrics) of one experiment on `machine`: the Kelly metrics read on the
     exerted thrusts, with the fan-limit share and, on a floor, the run cut at its first collision and
     its clearance."""
-    settings = read_settings(SETTINGS, "kelly")
+    rows, _, settings = _shared()[:3]
     setup = machine.setup(experiment, overrides, rows)
     run = as_exerted(trajectory(setup))
     extra = {}
     if machine.floor is not None:
         run, extra["floor_clearance_over_half_width"] = on_floor(run, machine.floor, setup.robot.r_f)
         extra["floor_hits"] = float(extra["floor_clearance_over_half_width"] < 1.0)
-    extra["thrust_outside_limits_share"] = fan_excess_share(run, setup.robot.F_max)
+    extra["thrust_outside_limits_share"] = outside_share(run[["FR", "FL"]].to_numpy(), 0.0, setup.robot.F_max)
     names = None if names is None else [n for n in names if n not in extra]
     return run, setup, {**kelly_metrics(run, setup, settings, names), **extra}
 
@@ -278,13 +278,18 @@ def judge_machine(machine: Machine, overrides: dict | None = None) -> pd.DataFra
     needed = C.metrics_read(claims, experiments)
     if machine.floor is not None:         # whether each run hits an edge is read for every claim
         needed = {e: list(dict.fromkeys([*needed.get(e, []), "floor_hits"])) for e in experiments}
-    rows = kelly_rows()
-    found = {e: measured(machine, e, (overrides or {}).get(e), names, rows)[2] for e, names in needed.items()}
+    found = {e: measured(machine, e, (overrides or {}).get(e), names)[2] for e, names in needed.items()}
+    return crashed(_judged(machine, claims, found), claims, found)
+
+
+def _judged(machine: Machine, claims: list, found: dict) -> pd.DataFrame:
+    """`varp.claims.evaluate` of `claims` on the metrics `found`, with the machine's name, and its
+    fan-limit claims marked by construction where its fans cannot leave [0, F_max]."""
     table = C.evaluate(claims, found)
     table.insert(0, "machine", machine.name)
     built = [c["kind"] == "within_fan_limits" and machine.fans_as_built for c in claims]
     table.loc[built, "cls"] = "construction"
-    return crashed(table, claims, found)
+    return table
 
 
 def crashed(table: pd.DataFrame, claims: list, found: dict) -> pd.DataFrame:
@@ -317,10 +322,9 @@ def draw_overrides(machine: Machine, seed: int) -> tuple:
     >>> m.camera.seed, round(1 / m.camera.rate_hz / 0.01) * 0.01 == round(1 / m.camera.rate_hz, 9), sorted(over)[:2]
     (3, True, ['fig03', 'fig06'])
     """
-    priors = S.read_priors("kelly", prior="narrow")
+    rows, _, _, priors, robot_priors = _shared()
     values = S.draw_values(priors, seed)
-    drawn = S.draw_values(S.read_priors("robot", prior="narrow"), seed, stream=ROBOT_STREAM)
-    rows = kelly_rows()
+    drawn = S.draw_values(robot_priors, seed, stream=ROBOT_STREAM)
     steps = {rows[e]["h"] for e in machine.experiments}
     if len(steps) != 1:
         raise ValueError(f"machine {machine.name!r}: its experiments have steps {sorted(steps)}; a camera's frames "
@@ -338,7 +342,7 @@ def draw_overrides(machine: Machine, seed: int) -> tuple:
 
 def judge_draw(name: str, seed: int) -> list[str]:
     """The primary verdict of every claim on machine `name` in draw `seed` (`draw_overrides`)."""
-    machine, over = draw_overrides(robot_machines()[name], seed)
+    machine, over = draw_overrides(_shared()[1][name], seed)
     return judge_machine(machine, over)["verdict"].tolist()
 
 
@@ -402,7 +406,6 @@ def fan_alpha_map(F_max_values, alphas, experiment: str = "fig03", allocation: s
     """
     kinds = C.read_kinds()
     tests = {k: C.kind_of(kinds, k, "kelly") for k in ("reaches", "revolves", "avoids")}
-    rows = kelly_rows()
     allocation = choice("allocation", allocation, kelly_model.ALLOCATIONS)
     F_max_values = [positive("F_max", finite_real("F_max", F)) for F in F_max_values]
     alphas = [positive("alpha", finite_real("alpha", a)) for a in alphas]
@@ -413,7 +416,7 @@ def fan_alpha_map(F_max_values, alphas, experiment: str = "fig03", allocation: s
     for F_max in F_max_values:
         machine = Machine("map", "map", "map", (0.0, F_max), allocation, None, None, (experiment,))
         for alpha in alphas:
-            m = measured(machine, experiment, {"alpha": alpha}, [d["metric"] for d in tests.values()], rows)[2]
+            m = measured(machine, experiment, {"alpha": alpha}, [d["metric"] for d in tests.values()])[2]
             out.append(dict(allocation=allocation, F_max=F_max, alpha=alpha, **{k: C.verdict(m[d["metric"]], d["op"], d["threshold"],
                                                                         d["margin"]) for k, d in tests.items()}))
     table = pd.DataFrame(out)
@@ -436,18 +439,14 @@ def judge_fleets(machine: Machine) -> pd.DataFrame:
                          + ("a camera" if machine.camera is not None else "a floor"))
     claims = C.read_claims(DATA / "fleet_claims.csv", "fleet")
     needed = C.metrics_read(claims, sorted({c["experiment"] for c in claims} | C.references(claims)))
-    settings = read_settings(SETTINGS, "kelly")
+    settings = _shared()[2]
     rows = fleet_rows()
     found = {}
     for e, names in needed.items():
         setup = replace(fleet_setup(e, rows=rows), fan_limits=machine.fan_limits, allocation=machine.allocation)
         found[e] = fleet_metrics.metrics(setup.simulate(), setup, settings, names)
-    table = C.evaluate(claims, found)
-    table.insert(0, "machine", machine.name)
-    built = [c["kind"] == "within_fan_limits" and machine.fans_as_built for c in claims]
-    table.loc[built, "cls"] = "construction"
-    return table
+    return _judged(machine, claims, found)
 
 
-__all__ = ["Machine", "robot_machines", "floor_scale", "floor_scene", "on_floor", "as_exerted", "fan_excess_share",
+__all__ = ["Machine", "robot_machines", "floor_scale", "floor_scene", "on_floor", "as_exerted",
            "claims_on", "measured", "judge_machine", "judge_fleets", "draw_overrides", "support", "survival", "fan_alpha_map"]

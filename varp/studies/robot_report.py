@@ -15,7 +15,7 @@ import pandas as pd
 
 from .. import claims as C
 from ..checks import folder, whole_number
-from ..io import atomic_path
+from ..io import write_text
 from ..saving import save_into
 from . import figures as F
 from . import robot as R
@@ -39,15 +39,6 @@ def check_parameters(draws, map_points, figures_dir, write_dir) -> tuple:
             folder("figures_dir", figures_dir), folder("write_dir", write_dir))
 
 
-def labels(machines: dict) -> dict:
-    """{name: label} of the machines, in the table's order.
-
-    >>> list(labels(R.robot_machines()).values())[:2]
-    ['(a) ideal fans', '(b) fans clipped to [0, 4.5] N']
-    """
-    return {n: m.label for n, m in machines.items()}
-
-
 def rounded(table: pd.DataFrame) -> pd.DataFrame:
     """The support table as the notebook prints it and data/robot_support.csv holds it: values to 3
     significant figures (so that the text nbval compares does not depend on the CPU's last bits)."""
@@ -60,11 +51,7 @@ def write_support(table: pd.DataFrame, write_dir) -> Path | None:
     """Write the support table into `write_dir` (make figures moves it to data/), atomically."""
     if write_dir is None:
         return None
-    path = Path(write_dir) / R.ROBOT_SUPPORT.name
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with atomic_path(path) as tmp:
-        rounded(table).to_csv(tmp, index=False, lineterminator="\n")
-    return path
+    return write_text(Path(write_dir) / R.ROBOT_SUPPORT.name, rounded(table).to_csv(index=False, lineterminator="\n"))
 
 
 def check_at_our_values() -> None:

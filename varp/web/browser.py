@@ -25,6 +25,8 @@ from pathlib import Path
 from playwright.sync_api import sync_playwright
 
 CHROMIUM = Path(os.environ.get("VARP_CHROMIUM", "/usr/bin/chromium"))
+#: The built web edition the browser tests open (`make html`'s build/html, or $VARP_SITE).
+SITE = Path(os.environ.get("VARP_SITE", Path(__file__).resolve().parents[2] / "build" / "html"))
 # Resolves once MathJax 3 (loaded deferred) has typeset the page (its start-up promise, which
 # includes the first typesetting); at once on a page without maths. Rejects after 30 s.
 WAIT_FOR_MATHS = """() => new Promise((resolve, reject) => {

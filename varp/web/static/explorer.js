@@ -115,10 +115,17 @@
   }
 
   // ---------------------------------------------------------------- the Kelly robot (eqs 5, 20-23, 29-32)
-  function kellyScene(row, p) {
+  // The sliders' sources (varp.explorers): Ca_T, la_T, Cr_T, lr_T set the target's; Cr_O, lr_O every
+  // obstacle's (one value for all of them). Copies: the row is left as it is.
+  function sliderSources(row, p) {
     var target = Object.assign({}, row.target), obstacles = row.obstacles.map(function (o) { return Object.assign({}, o); });
     ["Ca_T", "la_T", "Cr_T", "lr_T"].forEach(function (n) { if (n in p) { target[n.slice(0, 2)] = p[n]; } });
     ["Cr_O", "lr_O"].forEach(function (n) { if (n in p) { obstacles.forEach(function (o) { o[n.slice(0, 2)] = p[n]; }); } });
+    return { target: target, obstacles: obstacles };
+  }
+
+  function kellyScene(row, p) {
+    var own = sliderSources(row, p), target = own.target, obstacles = own.obstacles;
     var start = ["start_x" in p ? p.start_x : row.start[0], "start_y" in p ? p.start_y : row.start[1]];
     var sources = [target].concat(obstacles), where = "data/kelly_experiments.csv (experiment " + row.experiment + "): ";
     checkMagnitudes(target, ["Ca_T", "la_T", "Cr_T", "lr_T"], where);            // varp.kelly.setups.kelly_setup
@@ -224,9 +231,7 @@
   }
 
   function sphereScene(row, p) {
-    var target = Object.assign({}, row.target), obstacles = row.obstacles.map(function (o) { return Object.assign({}, o); });
-    ["Ca_T", "la_T", "Cr_T", "lr_T"].forEach(function (n) { if (n in p) { target[n.slice(0, 2)] = p[n]; } });
-    ["Cr_O", "lr_O"].forEach(function (n) { if (n in p) { obstacles.forEach(function (o) { o[n.slice(0, 2)] = p[n]; }); } });
+    var own = sliderSources(row, p), target = own.target, obstacles = own.obstacles;
     var where = "data/sphere_experiments.csv (panel " + row.experiment + ")";
     checkMagnitudes(target, ["Ca_T", "la_T", "Cr_T", "lr_T"], where + ": ");     // varp.mvarp.setups.sphere_setup
     obstacles.forEach(function (o) { checkMagnitudes(o, ["Ca_O", "la_O", "Cr_O", "lr_O"], where + ": "); });
