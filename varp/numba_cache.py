@@ -22,7 +22,7 @@ from pathlib import Path
 from .paths import ROOT
 #: The files (under varp/) whose code the compiled loops of other files compile in
 #: (tests/test_layout.py checks the list against the compiled modules' imports).
-COMPILED_FROM = ("potentials.py", "batch.py", "kelly/model.py", "manifolds/compiled.py")
+COMPILED_FROM = ("elementary.py", "potentials.py", "batch.py", "kelly/model.py", "manifolds/compiled.py")
 
 
 def cache_dir(root=ROOT) -> Path:

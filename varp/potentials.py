@@ -38,6 +38,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+from .elementary import exp
 from .checks import MAX_MAGNITUDE, finite_array, finite_real, finite_vector, nonnegative, positive
 
 
@@ -162,11 +163,12 @@ def _slope_in(exp):
     return slope
 
 
-slope = _slope_in(math.exp)
+slope = _slope_in(exp)
 slope.__doc__ = """dV/dd = k_a e^{-d/l_a} + k_r e^{-d/l_r} at one distance d, in floats (eqs 2, 7, 20-21, 42),
     with the coefficients (k_a, l_a, k_r, l_r) of `slope_columns`. This is the slope's one spelling: every
     compiled loop of varp (the Kelly robot's, the swarm's, M-VARP's on S^2) compiles this function with
-    numba, and the step loops in plain Python call it.
+    numba, and the step loops in plain Python call it. Its exp is `varp.elementary.exp`, the same bits on
+    every CPU and in the browser's twin.
 
     >>> round(slope(1.0, 0.8, 5.0, -6.0, 0.5), 6)      # Fig 3's target and obstacle at d = 1
     -0.157027

@@ -1,5 +1,5 @@
 """The web edition's explorers (varp/web/explorer.py, varp/web/static/explorer.js) in headless Chromium:
-the JavaScript twin gives varp's trajectories on every row of both experiment tables (to 1e-9), a
+the JavaScript twin gives varp's trajectories on every row of both experiment tables (to 1e-9, whole runs), a
 slider redraws, a refused value shows varp's own message, the address carries the values, the reset
 button restores the caption's, and the page works offline from file://.
 
@@ -15,13 +15,11 @@ import pytest
 
 from varp.explorers.kelly import KellyExplorer
 from varp.explorers.sphere import SphereExplorer
+from varp import elementary
 from varp.kelly.compiled import trajectory as kelly_trajectory
 from varp.kelly.setups import kelly_rows, kelly_setup
 from varp.mvarp.compiled import trajectory as sphere_trajectory
 from varp.mvarp.setups import sphere_rows, sphere_setup
-from varp.paths import DATA
-from varp.tables import read_settings
-from varp.trajectory import arrival_index, distance_to
 from varp.web.browser import SITE, open_page
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -61,14 +59,6 @@ def largest_difference(js: dict, ref) -> float:
     return max(float(np.max(np.abs(js[c] - ref[c].to_numpy(dtype=float)))) for c in ref.columns)
 
 
-#: Rows whose orbit round the target amplifies the last bit in which the browser's Math.exp, cos and sin
-#: differ from C's (3-10 % of arguments; tests/browser/test_explorer.py's neighbour measures it): measured,
-#: the JavaScript and varp runs agree to 1e-12 until 220 s (fig02), 225 s (fig11) and 77 s (fig08_doorway),
-#: all after arrival, and end 1.0e-2, 2.0e-4 and 1.3e-4 apart. Every row agrees to 1e-9 up to its arrival.
-ORBIT_DRIFT = {"fig02", "fig11", "fig08_doorway"}
-ARRIVAL = read_settings(DATA / "metric_settings.csv", "kelly")["arrival_radius"]
-
-
 @pytest.fixture(scope="module")
 def kelly_runs(pages):
     """{experiment: (the JavaScript run, varp's run)} of every row of data/kelly_experiments.csv."""
@@ -76,26 +66,36 @@ def kelly_runs(pages):
     return {e: (unpacked(page.evaluate(RUN, {"experiment": e})), kelly_trajectory(kelly_setup(e))) for e in kelly_rows()}
 
 
-@pytest.mark.parametrize("experiment", [pytest.param(e, marks=pytest.mark.xfail(
-    strict=True, reason="the orbit after arrival drifts apart: last-bit differences of Math.exp/cos/sin, amplified"))
-    if e in ORBIT_DRIFT else e for e in kelly_rows()])
-def test_the_kelly_twin_gives_varps_run_on_every_row(kelly_runs, experiment):
+@pytest.mark.parametrize("experiment", list(kelly_rows()))
+def test_the_kelly_twin_gives_varps_run_on_every_row(kelly_runs, pages, experiment):
+    """The whole run, the orbit after arrival included (Figs 2, 11 and the doorway's orbit amplifies a
+    last-bit difference of exp, sin or cos into another orbit: varp.elementary is why they agree)."""
     js, ref = kelly_runs[experiment]
     assert largest_difference(js, ref) <= TOLERANCE
-
-
-def up_to_arrival(js: dict, ref, target) -> float:
-    """`largest_difference` over the rows up to the first arrival (all of them if it never arrives)."""
-    k = arrival_index(distance_to(ref["x"].to_numpy(), ref["y"].to_numpy(), target), ARRIVAL)
-    end = len(ref) if k is None else k + 1
-    return largest_difference({c: v[:end] for c, v in js.items()}, ref.iloc[:end])
-
-
-@pytest.mark.parametrize("experiment", list(kelly_rows()))
-def test_the_kelly_twin_gives_varps_run_up_to_arrival_on_every_row(kelly_runs, pages, experiment):
-    js, ref = kelly_runs[experiment]
-    assert up_to_arrival(js, ref, kelly_setup(experiment).target.position) <= TOLERANCE
     assert not pages["kelly"][1]
+
+
+# arguments of exp, sin and cos at every scale, and the edges of their domains
+ARGUMENTS = np.concatenate([
+    np.random.default_rng(27).uniform(-1.0, 1.0, 4000) * 10.0 ** np.random.default_rng(28).uniform(-8, 7, 4000),
+    np.random.default_rng(29).uniform(-746.0, 710.0, 2000),
+    [0.0, -0.0, 1e-300, -5e-324, 709.782712893384, 709.7827128933841, -745.1332191019412, -745.1332191019411,
+     -708.5, -740.0, 2.0 ** 22, -(2.0 ** 22), 1e15, -1e300, np.pi / 4, np.pi / 2, np.pi, 1e22]])
+ELEMENTARY = """(xs) => { const E = window.varpExplorer.elementary, out = {};
+  for (const f of ["exp", "sin", "cos"]) { out[f] = xs.map(E[f]); } return out; }"""
+
+
+def test_the_twins_of_exp_sin_cos_are_varp_elementarys_bit_for_bit(pages):
+    page, _ = pages["kelly"]
+    js = page.evaluate(ELEMENTARY, [float(x) for x in ARGUMENTS])
+    for name in ("exp", "sin", "cos"):
+        ours = np.array([getattr(elementary, name)(float(x)) for x in ARGUMENTS])
+        got = np.array(js[name], dtype=float)    # inf and nan come back as JavaScript's, and compare so
+        assert np.array_equal(got.view(np.int64), ours.view(np.int64)), (name, ARGUMENTS[got.view(np.int64) != ours.view(np.int64)][:5])
+    constants = page.evaluate("() => window.varpExplorer.elementary.constants")
+    for name, value in constants.items():
+        assert value == (list(getattr(elementary, name)) if isinstance(value, list) else getattr(elementary, name)), name
+    assert set(constants) == {n for n in vars(elementary) if n.isupper()}
 
 
 @pytest.mark.parametrize("panel", list(sphere_rows()))
@@ -116,10 +116,7 @@ def test_slider_values_give_the_explorers_runs(pages, model):
     for move in MOVES[model]:
         js = unpacked(page.evaluate(RUN, move))
         setup, ref = EXPLORERS[model].run(**move)
-        if model == "kelly":     # the orbit may drift after arrival, as on three rows of the table
-            assert up_to_arrival(js, ref, setup.target.position) <= TOLERANCE, move
-        else:
-            assert largest_difference(js, ref) <= TOLERANCE, move
+        assert largest_difference(js, ref) <= TOLERANCE, move
 
 
 def test_mu_and_the_aim_of_v0_on_s2_are_varps(pages):

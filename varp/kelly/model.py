@@ -36,6 +36,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
+from ..elementary import cos, sin
 from ..checks import (
     check_memory,
     check_stable_step,
@@ -277,7 +278,7 @@ def fan_thrusts(sources, x: float, y: float, theta: float, alpha: float) -> tupl
     theta = finite_real("theta", theta)
     alpha = positive("alpha", alpha)
     gx, gy = planar_gradient(planar_terms(sources), x, y)
-    return thrusts_from_gradient(gx, gy, math.cos(theta), math.sin(theta), alpha)
+    return thrusts_from_gradient(gx, gy, cos(theta), sin(theta), alpha)
 
 
 def fan_outputs(FR, FL, F_min, F_max, torque_first):
@@ -307,8 +308,8 @@ def derivatives(terms, alpha: float, robot: Robot, state, fan_limits=IDEAL_FANS,
     """
     x, y, u, v, th, om = state
     gx, gy = planar_gradient(terms, x, y)
-    c = math.cos(th)
-    s = math.sin(th)
+    c = cos(th)
+    s = sin(th)
     FR, FL = thrusts_from_gradient(gx, gy, c, s, alpha)
     aR, aL = fan_outputs(FR, FL, fan_limits[0], fan_limits[1], torque_first)
     return plant_rates(u, v, om, aR, aL, c, s, robot.m, robot.mu, robot.J, robot.psi, robot.r_f), FR, FL, aR, aL

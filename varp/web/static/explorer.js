@@ -93,6 +93,74 @@
     }
   };
 
+  // ---------------------------------------------------------------- exp, sin, cos (varp.elementary)
+  // varp's loops call varp.elementary's exp, sin and cos, written in IEEE 754's basic operations so that
+  // a run is the same bits on every CPU; these are the same operations in the same order (Math.exp,
+  // Math.sin and Math.cos differ from the C library's in the last bit, which the orbit after arrival
+  // amplifies). The constants are varp.elementary's, as Python prints them (tests compare them).
+  var EL = {
+    LN2_HI: 0.6931471803691238, LN2_LO: 1.9082149292705877e-10, INV_LN2: 1.4426950408889634,
+    EXP_OVER: 709.782712893384, EXP_UNDER: -745.1332191019412,
+    PIO2_1: 1.570796325802803, PIO2_2: 9.920935791635221e-10, PIO2_3: 5.170182981794105e-19,
+    TWO_OVER_PI: 0.6366197723675814, TWO_PI: 6.283185307179586, REDUCE_BY_FMOD: 4194304.0
+  };
+  function factorial(n) { var f = 1.0; for (var i = 2; i <= n; i++) { f *= i; } return f; }   // exact to 22!
+  EL.EXP_TAYLOR = []; EL.SIN_TAYLOR = []; EL.COS_TAYLOR = [];
+  (function () {
+    var n;
+    for (n = 0; n < 14; n++) { EL.EXP_TAYLOR.push(1.0 / factorial(n)); }
+    for (n = 1; n < 10; n++) { EL.SIN_TAYLOR.push((n % 2 ? -1.0 : 1.0) / factorial(2 * n + 1)); }
+    for (n = 1; n < 11; n++) { EL.COS_TAYLOR.push((n % 2 ? -1.0 : 1.0) / factorial(2 * n)); }
+  }());
+  var POW2 = new Float64Array(1061), POW2_AT = 540;   // POW2[POW2_AT + j] = 2^j exactly, -540 <= j <= 520,
+  (function () {                                       // for the two halves of exp's scaling (math.ldexp(1.0, j))
+    var p = 1.0, j;
+    for (j = 0; j <= 520; j++) { POW2[POW2_AT + j] = p; p *= 2.0; }
+    for (p = 0.5, j = -1; j >= -540; j--) { POW2[POW2_AT + j] = p; p *= 0.5; }
+  }());
+
+  function varpExp(x) {                           // varp.elementary.exp
+    if (x !== x) { return x; }
+    if (x > EL.EXP_OVER) { return Infinity; }
+    if (x < EL.EXP_UNDER) { return 0.0; }
+    var k = Math.floor(x * EL.INV_LN2 + 0.5), T = EL.EXP_TAYLOR;
+    var r = (x - k * EL.LN2_HI) - k * EL.LN2_LO, p = T[13];
+    for (var n = 12; n >= 0; n--) { p = p * r + T[n]; }
+    var half = Math.floor(k / 2);
+    return p * POW2[POW2_AT + half] * POW2[POW2_AT + k - half];
+  }
+
+  function quadrant(x) {                          // varp.elementary._quadrant: x = k pi/2 + r
+    if (Math.abs(x) >= EL.REDUCE_BY_FMOD) { x = x % EL.TWO_PI; }       // C's fmod, exact
+    var k = Math.floor(x * EL.TWO_OVER_PI + 0.5);
+    return [k & 3, ((x - k * EL.PIO2_1) - k * EL.PIO2_2) - k * EL.PIO2_3];
+  }
+
+  function sinR(r) {                              // varp.elementary._sin_r
+    var r2 = r * r, S = EL.SIN_TAYLOR, p = S[8];
+    for (var j = 7; j >= 0; j--) { p = p * r2 + S[j]; }
+    return r + r * r2 * p;
+  }
+
+  function cosR(r) {                              // varp.elementary._cos_r
+    var r2 = r * r, C = EL.COS_TAYLOR, p = C[9];
+    for (var j = 8; j >= 0; j--) { p = p * r2 + C[j]; }
+    return 1.0 + r2 * p;
+  }
+
+  function varpSin(x) {                           // varp.elementary.sin
+    if (!(Math.abs(x) < Infinity)) { return x - x; }
+    if (x === 0.0) { return x; }                  // +-0, its sign kept
+    var q = quadrant(x);
+    return q[0] === 0 ? sinR(q[1]) : q[0] === 1 ? cosR(q[1]) : q[0] === 2 ? -sinR(q[1]) : -cosR(q[1]);
+  }
+
+  function varpCos(x) {                           // varp.elementary.cos
+    if (!(Math.abs(x) < Infinity)) { return x - x; }
+    var q = quadrant(x);
+    return q[0] === 0 ? cosR(q[1]) : q[0] === 1 ? -sinR(q[1]) : q[0] === 2 ? -cosR(q[1]) : sinR(q[1]);
+  }
+
   // ---------------------------------------------------------------- the potential (eqs 4, 7, 42)
   function coefficients(C_a, l_a, C_r, l_r) {   // varp.potentials.slope_columns: (k_a, l_a, k_r, l_r)
     var onA = C_a !== 0.0, onR = C_r !== 0.0;
@@ -111,7 +179,7 @@
   }
 
   function slope(d, k) {                          // varp.potentials.slope
-    return k[0] * Math.exp(-d / k[1]) + k[2] * Math.exp(-d / k[3]);
+    return k[0] * varpExp(-d / k[1]) + k[2] * varpExp(-d / k[3]);
   }
 
   // ---------------------------------------------------------------- the Kelly robot (eqs 5, 20-23, 29-32)
@@ -156,7 +224,7 @@
         gx += f * dx;
         gy += f * dy;
       }
-      var c = Math.cos(th), s = Math.sin(th);
+      var c = varpCos(th), s = varpSin(th);
       var F1 = -0.5 * gx, F2 = -0.5 * gy;                  // eqs 20-21
       var FR = 0.5 * alpha + (c - s) * F1 + (s + c) * F2;  // eq 22
       var FL = 0.5 * alpha + (c + s) * F1 + (s - c) * F2;  // eq 23
@@ -534,7 +602,9 @@
       });
       return cols;
     },
-    pyRepr: pyRepr
+    pyRepr: pyRepr,
+    // varp.elementary's twins and constants, for the tests that pin them
+    elementary: { exp: varpExp, sin: varpSin, cos: varpCos, constants: EL }
   };
 
   document.addEventListener("DOMContentLoaded", function () {

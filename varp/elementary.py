@@ -1,0 +1,142 @@
+"""exp, sin and cos written in IEEE 754's basic operations only, so that a run is the same bits on every
+CPU and in the browser.
+
+The Kelly robot's orbit after arrival (Figs 2, 11, the doorway) amplifies a difference in the last bit
+of one exp, sin or cos into a different orbit within a few hundred seconds. The C library's functions
+are not the same everywhere: glibc picks its exp, sin and cos at run time by the CPU (with fused
+multiply-adds or without), and a browser has others (on this machine Chromium's differ from glibc's
+on 9.6 % of exp's arguments and 3.3 % of sin's and cos's). So varp's loops of eqs 5, 7, 22-23 and 42
+call these three instead. Each is written in +, -, *, /, floor, fmod and exact scalings by powers of
+two, which IEEE 754 defines to the bit; numba compiles this very source (no fast-math, so nothing is
+fused or reordered), Python runs it as `exp.py_func` (tests), and `varp/web/static/explorer.js`
+restates it line for line (pinned bit for bit in Chromium by tests/browser/test_explorer.py).
+
+    exp(x) = 2^k e^r,   k = floor(x / ln 2 + 1/2),   r = x - k ln 2,  |r| <= ln(2)/2 + ...
+             e^r by its Taylor polynomial to r^13 (the next term is under 4e-18)
+    sin, cos: x = k pi/2 + r, |r| <= pi/4 + ..., then sin r or cos r by their Taylor polynomials to
+             r^19 and r^20 (the next terms are under 2e-22), signs and roles by k mod 4
+
+The reductions subtract k ln 2 and k pi/2 in parts (Cody and Waite): the leading parts have 32 and 30
+significant bits, so k times them is exact and so is the first subtraction (Sterbenz), for |k| < 2^21.
+A sin or cos argument of 2^22 or more in magnitude (some 670,000 turns) is first reduced by C's fmod
+with the double nearest 2 pi, which is exact but adds the double's own error: under |x| 4e-17 rad,
+below half the argument's last bit. Accuracy against the C library (tests/test_elementary.py): exp
+within 1 ulp; sin and cos within 2 ulp for |x| < 2^22 (1 ulp on 99.9 % of the arguments).
+
+>>> exp(0.0), cos(0.0), sin(-0.0)
+(1.0, 1.0, -0.0)
+>>> (exp(1.0) - math.e) / math.ulp(math.e), (sin(1e5) - math.sin(1e5)) / math.ulp(math.sin(1e5))
+(1.0, -1.0)
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+#: ln 2 in two parts: the first with 32 significant bits (k LN2_HI is exact for |k| < 2^21), the
+#: second the next 53 bits; and 1 / ln 2.
+LN2_HI = float.fromhex("0x1.62e42fee00000p-1")
+LN2_LO = float.fromhex("0x1.a39ef35793c76p-33")
+INV_LN2 = float.fromhex("0x1.71547652b82fep+0")
+#: Above EXP_OVER, e^x is beyond the largest double; below EXP_UNDER it rounds to 0.
+EXP_OVER = 709.782712893384
+EXP_UNDER = -745.1332191019412
+#: pi/2 in three parts of 30, 30 and 53 significant bits (113 in all); 2/pi; the double nearest 2 pi.
+PIO2_1 = float.fromhex("0x1.921fb54000000p+0")
+PIO2_2 = float.fromhex("0x1.10b4611800000p-30")
+PIO2_3 = float.fromhex("0x1.313198a2e0370p-61")
+TWO_OVER_PI = float.fromhex("0x1.45f306dc9c883p-1")
+TWO_PI = float.fromhex("0x1.921fb54442d18p+2")
+#: From this magnitude on, a sin or cos argument is first reduced by fmod(x, TWO_PI).
+REDUCE_BY_FMOD = 2.0 ** 22
+#: Taylor's coefficients 1/n!, each the double nearest (an exact factorial divided into 1.0): e^r's to
+#: n = 13, sin's odd ones from 3 to 19 and cos's even ones from 2 to 20, signed.
+EXP_TAYLOR = tuple(1.0 / math.factorial(n) for n in range(14))
+SIN_TAYLOR = tuple((-1.0) ** j / math.factorial(2 * j + 1) for j in range(1, 10))
+COS_TAYLOR = tuple((-1.0) ** j / math.factorial(2 * j) for j in range(1, 11))
+
+
+@njit(cache=True, nogil=True)
+def exp(x):
+    """e^x in basic operations (see the module): within 1 ulp of the C library's and the same bits
+    everywhere. NaN for NaN, inf above EXP_OVER, 0 below EXP_UNDER."""
+    if x != x:
+        return x
+    if x > EXP_OVER:
+        return math.inf
+    if x < EXP_UNDER:
+        return 0.0
+    k = math.floor(x * INV_LN2 + 0.5)
+    r = (x - k * LN2_HI) - k * LN2_LO
+    p = EXP_TAYLOR[13]
+    for n in range(12, -1, -1):
+        p = p * r + EXP_TAYLOR[n]
+    half = k // 2                      # 2^k in two normal halves: the second product rounds once
+    return p * math.ldexp(1.0, half) * math.ldexp(1.0, k - half)
+
+
+@njit(cache=True, nogil=True)
+def _quadrant(x):
+    """x = k pi/2 + r: (k mod 4, r), for a finite x."""
+    if abs(x) >= REDUCE_BY_FMOD:
+        x = np.fmod(x, TWO_PI)          # C's fmod: exact (numba has no math.fmod)
+    k = math.floor(x * TWO_OVER_PI + 0.5)
+    r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3
+    return k & 3, r
+
+
+@njit(cache=True, nogil=True)
+def _sin_r(r):
+    """sin r for |r| <= pi/4 (a little more after rounding): r + r^3 (-1/3! + r^2 (1/5! - ...))."""
+    r2 = r * r
+    p = SIN_TAYLOR[8]
+    for j in range(7, -1, -1):
+        p = p * r2 + SIN_TAYLOR[j]
+    return r + r * r2 * p
+
+
+@njit(cache=True, nogil=True)
+def _cos_r(r):
+    """cos r for |r| <= pi/4 (a little more after rounding): 1 + r^2 (-1/2! + r^2 (1/4! - ...))."""
+    r2 = r * r
+    p = COS_TAYLOR[9]
+    for j in range(8, -1, -1):
+        p = p * r2 + COS_TAYLOR[j]
+    return 1.0 + r2 * p
+
+
+@njit(cache=True, nogil=True)
+def sin(x):
+    """sin x in basic operations (see the module): within 2 ulp of the C library's for |x| < 2^22
+    and the same bits everywhere. NaN for an infinite or NaN x."""
+    if not abs(x) < math.inf:
+        return x - x
+    if x == 0.0:                       # +-0, its sign kept
+        return x
+    q, r = _quadrant(x)
+    if q == 0:
+        return _sin_r(r)
+    if q == 1:
+        return _cos_r(r)
+    if q == 2:
+        return -_sin_r(r)
+    return -_cos_r(r)
+
+
+@njit(cache=True, nogil=True)
+def cos(x):
+    """cos x in basic operations (see the module): within 2 ulp of the C library's for |x| < 2^22
+    and the same bits everywhere. NaN for an infinite or NaN x."""
+    if not abs(x) < math.inf:
+        return x - x
+    q, r = _quadrant(x)
+    if q == 0:
+        return _cos_r(r)
+    if q == 1:
+        return -_sin_r(r)
+    if q == 2:
+        return -_cos_r(r)
+    return _sin_r(r)
