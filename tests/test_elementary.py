@@ -6,6 +6,7 @@ import math
 import os
 import subprocess
 import sys
+import zlib
 from decimal import Decimal, getcontext
 from pathlib import Path
 
@@ -15,7 +16,6 @@ import pytest
 from varp import elementary as E
 
 ROOT = Path(__file__).resolve().parents[1]
-RNG = np.random.default_rng(20261225)
 
 
 def ulps(ours, ref):
@@ -27,31 +27,54 @@ def on(f, xs):
     return np.array([f(float(x)) for x in xs])
 
 
-def signed(xs):
-    return xs * RNG.choice([-1.0, 1.0], len(xs))
+def rng(*key):
+    """A generator of the test's own (its draws do not depend on which tests run before it)."""
+    return np.random.default_rng([20261225, *(zlib.crc32(str(k).encode()) for k in key)])
+
+
+def signed(xs, g):
+    return xs * g.choice([-1.0, 1.0], len(xs))
 
 
 def test_exp_is_within_one_ulp_of_the_c_librarys():
-    xs = np.concatenate([RNG.uniform(-50.0, 5.0, 40000), RNG.uniform(-708.0, 709.7, 20000),
-                         signed(10.0 ** RNG.uniform(-12, 0, 10000))])
+    g = rng("exp")
+    xs = np.concatenate([g.uniform(-50.0, 5.0, 40000), g.uniform(-708.0, 709.7, 20000),
+                         signed(10.0 ** g.uniform(-12, 0, 10000), g)])
     assert ulps(on(E.exp, xs), on(math.exp, xs)).max() <= 1.0
 
 
 @pytest.mark.parametrize("name", ["sin", "cos"])
 @pytest.mark.parametrize("low, high", [(0.0, 0.8), (0.8, 10.0), (10.0, 1e4), (1e4, 2.0 ** 22)])
 def test_sin_and_cos_are_within_two_ulp_of_the_c_librarys_below_2_to_the_22(name, low, high):
-    xs = signed(RNG.uniform(low, high, 20000))
+    g = rng(name, low)
+    xs = signed(g.uniform(low, high, 20000), g)
     u = ulps(on(getattr(E, name), xs), on(getattr(math, name), xs))
     assert u.max() <= 2.0
-    assert np.mean(u <= 1.0) >= 0.999
+    assert np.mean(u <= 1.0) >= 0.998       # measured on 3 million: 99.915 % in the worst range
+
+
+#: Doubles next to a multiple of pi/2 found by search (a referee's, against mpmath): the result is tiny and
+#: the reduction's own error (k pi/2 carried to 113 bits) is many of its ulps, 3 to 14,646, but under
+#: 1e-27 in absolute terms, as the module says. (name, x)
+NEAR_ZEROS = [("cos", 45.553093477052), ("sin", 642615.9188844458), ("cos", 1698673.2849629424)]
+
+
+@pytest.mark.parametrize("name, x", NEAR_ZEROS)
+def test_next_to_a_zero_the_error_is_under_1e_27(name, x):
+    ours, ref = getattr(E, name)(x), getattr(math, name)(x)
+    assert abs(ref) < 1e-15 and abs(ours - ref) < 1e-27
 
 
 @pytest.mark.parametrize("name", ["sin", "cos"])
 def test_a_huge_argument_is_off_by_under_half_its_own_last_bit(name):
-    xs = signed(10.0 ** RNG.uniform(np.log10(2.0 ** 22), 300, 5000))
+    """From 2^22 (the fmod by the double nearest 2 pi) to 5e16, beyond which half an ulp of x is over 2
+    and the bound says nothing."""
+    g = rng("huge", name)
+    xs = signed(10.0 ** g.uniform(np.log10(2.0 ** 22), np.log10(5e16), 5000), g)
     err = np.abs(on(getattr(E, name), xs) - on(getattr(math, name), xs))
-    assert np.all(err <= 0.5 * np.spacing(np.abs(xs)) + 1e-300)
+    assert np.all(err <= 0.5 * np.spacing(np.abs(xs)))
     assert np.all(err <= np.abs(xs) * 4e-17)
+    assert err.max() > 1e-12                  # the fmod's error is there, and is measured
 
 
 def test_the_edges_of_the_domains():
@@ -67,17 +90,33 @@ def test_the_edges_of_the_domains():
 
 def test_the_compiled_functions_are_the_same_source_run_by_python_bit_for_bit():
     """numba compiles this very source; with NUMBA_DISABLE_JIT, Python runs it as written."""
-    xs = np.concatenate([signed(10.0 ** RNG.uniform(-10, 8, 3000)), RNG.uniform(-746.0, 710.0, 1000),
+    g = rng("python")
+    xs = np.concatenate([signed(10.0 ** g.uniform(-10, 8, 3000), g), g.uniform(-746.0, 710.0, 1000),
                          [0.0, -0.0, 2.0 ** 22, -(2.0 ** 22), 1e300, -745.1332191019412]])
     script = ("import sys, numpy as np; from varp import elementary as E\n"
               "xs = np.frombuffer(sys.stdin.buffer.read(), dtype='<f8')\n"
-              "sys.stdout.buffer.write(np.array([[f(float(x)) for x in xs] for f in (E.exp, E.sin, E.cos)]).tobytes())\n")
+              "out = [[f(float(x)) for x in xs] for f in (E.exp, E.sin, E.cos)]\n"
+              "out += [list(c) for c in zip(*[E.cos_sin(float(x)) for x in xs])]\n"
+              "sys.stdout.buffer.write(np.array(out, dtype=float).tobytes())\n")
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
     out = subprocess.run([sys.executable, "-c", script], input=xs.astype("<f8").tobytes(), env=env, cwd=ROOT,
                          capture_output=True, check=True).stdout
-    python = np.frombuffer(out, dtype="<f8").reshape(3, len(xs))
-    compiled = np.array([on(f, xs) for f in (E.exp, E.sin, E.cos)])
+    python = np.frombuffer(out, dtype="<f8").reshape(5, len(xs))
+    compiled = np.array([on(f, xs) for f in (E.exp, E.sin, E.cos)] + list(np.array([E.cos_sin(float(x)) for x in xs]).T))
     assert np.array_equal(python.view(np.int64), compiled.view(np.int64))
+
+
+def test_cos_sin_is_cos_and_sin_bit_for_bit():
+    g = rng("cos_sin")
+    xs = np.concatenate([signed(10.0 ** g.uniform(-10, 12, 20000), g), [0.0, -0.0, math.inf, -math.inf, math.nan]])
+    pairs = np.array([E.cos_sin(float(x)) for x in xs])
+    apart = np.array([(E.cos(float(x)), E.sin(float(x))) for x in xs])
+    assert np.array_equal(pairs.view(np.int64), apart.view(np.int64))
+
+
+def test_the_powers_of_two_are_exact():
+    assert all(E.POW2[E.POW2_AT + j] == math.ldexp(1.0, j) for j in range(-E.POW2_AT, 1024))
+    assert E.exp(-1030.0 * math.log(2)) == math.exp(-1030.0 * math.log(2))       # the two-halves branch
 
 
 def bits(x: float) -> int:
@@ -111,8 +150,8 @@ def test_the_constants_are_what_their_names_say():
     assert E.EXP_TAYLOR == tuple(1.0 / math.factorial(n) for n in range(14))
     assert [round(1.0 / c) for c in E.SIN_TAYLOR] == [(-1) ** j * math.factorial(2 * j + 1) for j in range(1, 10)]
     assert [round(1.0 / c) for c in E.COS_TAYLOR] == [(-1) ** j * math.factorial(2 * j) for j in range(1, 11)]
-    # the first term each polynomial leaves out is below a hundredth of an ulp of its result
-    assert (math.log(2) / 2 + 1e-3) ** 14 / math.factorial(14) < 1e-17
+    # the first term each polynomial leaves out: under 5e-18 (4 % of an ulp of 1) for exp, 1e-20 for sin, cos
+    assert (math.log(2) / 2 + 1e-3) ** 14 / math.factorial(14) < 5e-18
     assert (math.pi / 4 + 1e-3) ** 21 / math.factorial(21) < 1e-20
     assert (math.pi / 4 + 1e-3) ** 22 / math.factorial(22) < 1e-20
 
@@ -120,10 +159,12 @@ def test_the_constants_are_what_their_names_say():
 def test_the_kelly_loops_call_them():
     """The robot's heading and the potential's slope go through varp.elementary (a loop that went back
     to the C library's would agree with the browser's twin only up to the orbit, issue 27)."""
+    import re
+    libm = re.compile(r"\b(math|np|numpy)\.(exp|sin|cos)\(|from math import|from numpy import")
     for path in ("varp/kelly/model.py", "varp/kelly/compiled.py", "varp/kelly/sensing.py", "varp/kelly/fleet.py"):
         text = (ROOT / path).read_text()
-        assert "math.cos(" not in text and "math.sin(" not in text, path
-        assert "from ..elementary import cos, sin" in text, path
+        code = "\n".join(line for line in text.splitlines() if not line.lstrip().startswith((">>>", "...")))
+        assert not libm.search(code), (path, libm.search(code))
+        assert "from ..elementary import " in text, path
     from varp import potentials
-    assert potentials.slope.__code__.co_freevars == ("exp",)
-    assert potentials.slope(1.0, 0.8, 5.0, -6.0, 0.5) == 0.8 * E.exp(-1.0 / 5.0) + -6.0 * E.exp(-1.0 / 0.5)
+    assert dict(zip(potentials.slope.__code__.co_freevars, potentials.slope.__closure__))["exp"].cell_contents is E.exp

@@ -34,7 +34,7 @@ and, shared by all of them:
     potentials.py  the exponential attraction-repulsion profile of eqs 2, 4, 40, `Source`, and the
                    profile's slope dV/dd, written once (`slope`, `slopes`) for every model and loop
     elementary.py  exp, sin and cos in IEEE 754's basic operations, for the loops of eqs 5, 7, 42: the
-                   same bits on every CPU and in the web edition's twin
+                   Kelly robot's runs the same bits on every CPU and in the web edition's twin
     trajectory.py  measures of a run that every part uses: arrival, turns, distance to a line, ...
     claims.py      the paper's claims as computed verdicts, and the report base class
     reports.py     what the notebooks share of their reports: claims tables, support, summaries

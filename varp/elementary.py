@@ -6,22 +6,26 @@ of one exp, sin or cos into a different orbit within a few hundred seconds. The 
 are not the same everywhere: glibc picks its exp, sin and cos at run time by the CPU (with fused
 multiply-adds or without), and a browser has others (on this machine Chromium's differ from glibc's
 on 9.6 % of exp's arguments and 3.3 % of sin's and cos's). So varp's loops of eqs 5, 7, 22-23 and 42
-call these three instead. Each is written in +, -, *, /, floor, fmod and exact scalings by powers of
-two, which IEEE 754 defines to the bit; numba compiles this very source (no fast-math, so nothing is
-fused or reordered), Python runs it as `exp.py_func` (tests), and `varp/web/static/explorer.js`
+call these three instead (and `cos_sin`, both of one argument reduced once). Each is written in +, -,
+*, /, floor, fmod and exact scalings by powers of two, which IEEE 754 defines to the bit; numba compiles
+this very source (no fast-math, so nothing is fused or reordered), Python runs the same source with
+NUMBA_DISABLE_JIT=1 (tests/test_elementary.py compares the two), and `varp/web/static/explorer.js`
 restates it line for line (pinned bit for bit in Chromium by tests/browser/test_explorer.py).
 
     exp(x) = 2^k e^r,   k = floor(x / ln 2 + 1/2),   r = x - k ln 2,  |r| <= ln(2)/2 + ...
-             e^r by its Taylor polynomial to r^13 (the next term is under 4e-18)
+             e^r by its Taylor polynomial to r^13 (the next term is under 4.2e-18)
     sin, cos: x = k pi/2 + r, |r| <= pi/4 + ..., then sin r or cos r by their Taylor polynomials to
              r^19 and r^20 (the next terms are under 2e-22), signs and roles by k mod 4
 
 The reductions subtract k ln 2 and k pi/2 in parts (Cody and Waite): the leading parts have 32 and 30
-significant bits, so k times them is exact and so is the first subtraction (Sterbenz), for |k| < 2^21.
+significant bits, so k times them is exact for every k the arguments give (|k| < 2^11 for exp, below
+2^22 for sin and cos), and so is the first subtraction (Sterbenz).
 A sin or cos argument of 2^22 or more in magnitude (some 670,000 turns) is first reduced by C's fmod
 with the double nearest 2 pi, which is exact but adds the double's own error: under |x| 4e-17 rad,
 below half the argument's last bit. Accuracy against the C library (tests/test_elementary.py): exp
-within 1 ulp; sin and cos within 2 ulp for |x| < 2^22 (1 ulp on 99.9 % of the arguments).
+within 1 ulp; sin and cos within 2 ulp for |x| < 2^22 (1 ulp on 99.9 % of the arguments), but for x
+next to a multiple of pi/2, where the result is tiny and pi/2's 113 bits leave an error under 1e-27
+(thousands of the result's ulps, searched for by a referee; the C library is exact there).
 
 >>> exp(0.0), cos(0.0), sin(-0.0)
 (1.0, 1.0, -0.0)
@@ -57,6 +61,9 @@ REDUCE_BY_FMOD = 2.0 ** 22
 EXP_TAYLOR = tuple(1.0 / math.factorial(n) for n in range(14))
 SIN_TAYLOR = tuple((-1.0) ** j / math.factorial(2 * j + 1) for j in range(1, 10))
 COS_TAYLOR = tuple((-1.0) ** j / math.factorial(2 * j) for j in range(1, 11))
+#: 2^j for -1074 <= j <= 1023, exactly: POW2[POW2_AT + j] (a table, not math.ldexp: a third as long an exp).
+POW2_AT = 1074
+POW2 = np.array([math.ldexp(1.0, j) for j in range(-POW2_AT, 1024)])
 
 
 @njit(cache=True, nogil=True)
@@ -74,8 +81,10 @@ def exp(x):
     p = EXP_TAYLOR[13]
     for n in range(12, -1, -1):
         p = p * r + EXP_TAYLOR[n]
-    half = k // 2                      # 2^k in two normal halves: the second product rounds once
-    return p * math.ldexp(1.0, half) * math.ldexp(1.0, k - half)
+    if -1022 <= k <= 1023:             # 2^k a normal double: p 2^k rounds once at most (only below 2^-1022)
+        return p * POW2[POW2_AT + k]
+    half = k // 2                      # else 2^k in two normal halves: the second product rounds once
+    return p * POW2[POW2_AT + half] * POW2[POW2_AT + k - half]
 
 
 @njit(cache=True, nogil=True)
@@ -110,8 +119,8 @@ def _cos_r(r):
 
 @njit(cache=True, nogil=True)
 def sin(x):
-    """sin x in basic operations (see the module): within 2 ulp of the C library's for |x| < 2^22
-    and the same bits everywhere. NaN for an infinite or NaN x."""
+    """sin x in basic operations (see the module): within 2 ulp of the C library's for |x| < 2^22 (or
+    1e-27 next to a zero) and the same bits everywhere. NaN for an infinite or NaN x."""
     if not abs(x) < math.inf:
         return x - x
     if x == 0.0:                       # +-0, its sign kept
@@ -127,9 +136,29 @@ def sin(x):
 
 
 @njit(cache=True, nogil=True)
+def cos_sin(x):
+    """(cos x, sin x), the same bits as `cos` and `sin`, the argument reduced once (the robot's heading
+    in every step of eqs 5, 20-23)."""
+    if not abs(x) < math.inf:
+        return x - x, x - x
+    if x == 0.0:
+        return 1.0, x
+    q, r = _quadrant(x)
+    c = _cos_r(r)
+    s = _sin_r(r)
+    if q == 0:
+        return c, s
+    if q == 1:
+        return -s, c
+    if q == 2:
+        return -c, -s
+    return s, -c
+
+
+@njit(cache=True, nogil=True)
 def cos(x):
-    """cos x in basic operations (see the module): within 2 ulp of the C library's for |x| < 2^22
-    and the same bits everywhere. NaN for an infinite or NaN x."""
+    """cos x in basic operations (see the module): within 2 ulp of the C library's for |x| < 2^22 (or
+    1e-27 next to a zero) and the same bits everywhere. NaN for an infinite or NaN x."""
     if not abs(x) < math.inf:
         return x - x
     q, r = _quadrant(x)

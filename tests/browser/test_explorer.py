@@ -53,6 +53,13 @@ def unpacked(cols: dict) -> dict:
     return {k: np.frombuffer(base64.b64decode(v), dtype="<f8") for k, v in cols.items()}
 
 
+def same_bits(a, b) -> bool:
+    """Equal to the bit, any NaN equal to any NaN (C's inf - inf has the sign bit set, JavaScript's
+    NaN comes back without it)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return a.shape == b.shape and bool(np.all((a.view(np.int64) == b.view(np.int64)) | (np.isnan(a) & np.isnan(b))))
+
+
 def largest_difference(js: dict, ref) -> float:
     assert sorted(js) == sorted(ref.columns), (sorted(js), list(ref.columns))
     assert all(len(js[c]) == len(ref) for c in ref.columns)
@@ -72,6 +79,7 @@ def test_the_kelly_twin_gives_varps_run_on_every_row(kelly_runs, pages, experime
     last-bit difference of exp, sin or cos into another orbit: varp.elementary is why they agree)."""
     js, ref = kelly_runs[experiment]
     assert largest_difference(js, ref) <= TOLERANCE
+    assert all(same_bits(js[c], ref[c]) for c in ref.columns)       # in fact to the bit, theta's wrap too
     assert not pages["kelly"][1]
 
 
@@ -80,19 +88,23 @@ ARGUMENTS = np.concatenate([
     np.random.default_rng(27).uniform(-1.0, 1.0, 4000) * 10.0 ** np.random.default_rng(28).uniform(-8, 7, 4000),
     np.random.default_rng(29).uniform(-746.0, 710.0, 2000),
     [0.0, -0.0, 1e-300, -5e-324, 709.782712893384, 709.7827128933841, -745.1332191019412, -745.1332191019411,
-     -708.5, -740.0, 2.0 ** 22, -(2.0 ** 22), 1e15, -1e300, np.pi / 4, np.pi / 2, np.pi, 1e22]])
+     -708.5, -740.0, 2.0 ** 22, -(2.0 ** 22), 1e15, -1e300, np.pi / 4, np.pi / 2, np.pi, 1e22,
+     np.inf, -np.inf, np.nan]])
 ELEMENTARY = """(xs) => { const E = window.varpExplorer.elementary, out = {};
-  for (const f of ["exp", "sin", "cos"]) { out[f] = xs.map(E[f]); } return out; }"""
+  for (const f of ["exp", "sin", "cos"]) { out[f] = xs.map(E[f]); }
+  out.cos_sin = xs.map(E.cos_sin); return out; }"""
+CONSTANTS = """() => Object.fromEntries(Object.entries(window.varpExplorer.elementary.constants)
+  .map(([k, v]) => [k, ArrayBuffer.isView(v) ? Array.from(v) : v]))"""
 
 
-def test_the_twins_of_exp_sin_cos_are_varp_elementarys_bit_for_bit(pages):
+def test_the_twins_of_exp_sin_cos_and_their_constants_are_varp_elementarys_bit_for_bit(pages):
     page, _ = pages["kelly"]
     js = page.evaluate(ELEMENTARY, [float(x) for x in ARGUMENTS])
     for name in ("exp", "sin", "cos"):
         ours = np.array([getattr(elementary, name)(float(x)) for x in ARGUMENTS])
-        got = np.array(js[name], dtype=float)    # inf and nan come back as JavaScript's, and compare so
-        assert np.array_equal(got.view(np.int64), ours.view(np.int64)), (name, ARGUMENTS[got.view(np.int64) != ours.view(np.int64)][:5])
-    constants = page.evaluate("() => window.varpExplorer.elementary.constants")
+        assert same_bits(js[name], ours), name
+    assert same_bits(js["cos_sin"], [elementary.cos_sin(float(x)) for x in ARGUMENTS])
+    constants = page.evaluate(CONSTANTS)
     for name, value in constants.items():
         assert value == (list(getattr(elementary, name)) if isinstance(value, list) else getattr(elementary, name)), name
     assert set(constants) == {n for n in vars(elementary) if n.isupper()}

@@ -34,7 +34,7 @@ import numpy as np
 import pandas as pd
 from numba import njit
 
-from ..elementary import cos, sin
+from ..elementary import cos_sin
 from .. import batch as B
 from ..checks import non_finite_state, positive
 from ..potentials import check_sources, exponential_only, slope, slope_columns
@@ -99,8 +99,7 @@ def _fans(FR, FL, lo, hi, tf):
 def _kelly_rates(gx, gy, alpha, m, mu, J, psi, r_f, lo, hi, tf, u, v, th, om):
     """d/dt (x, y, u, v, theta, Omega) of eq 5 under the law of eqs 20-23, the commanded F_R, F_L and
     the applied ones (`model.fan_outputs`: clipped to [lo, hi], or allocated turn first if `tf`)."""
-    c = cos(th)
-    s = sin(th)
+    c, s = cos_sin(th)
     FR, FL = _thrusts(gx, gy, c, s, alpha)                   # eqs 20-23, varp.kelly.model's code
     aR, aL = _fans(FR, FL, lo, hi, tf)
     r = _plant(u, v, om, aR, aL, c, s, m, mu, J, psi, r_f)   # eq 5, varp.kelly.model's code
@@ -237,14 +236,16 @@ def _kelly_record_camera(state0, alpha, src, robot, h, steps, period, delay, noi
             k = n // period
             g = _kelly_field(src0, seen[head, 0] + noise[k, 0], seen[head, 1] + noise[k, 1])
             th_seen = seen[head, 2] + noise[k, 2]
-            FR, FL = _thrusts(g[0], g[1], cos(th_seen), sin(th_seen), a)
+            c_seen, s_seen = cos_sin(th_seen)
+            FR, FL = _thrusts(g[0], g[1], c_seen, s_seen, a)
             aR, aL = _fans(FR, FL, lo, hi, tf)
         out[n, 0] = n * h
         out[n, 1], out[n, 2], out[n, 3], out[n, 4], out[n, 5], out[n, 6] = x, y, u, v, th, om
         out[n, 7], out[n, 8], out[n, 9], out[n, 10] = FR, FL, aR, aL
         if n == steps:
             break
-        r = _plant(u, v, om, aR, aL, cos(th), sin(th), m, mu, J, psi, r_f)
+        c, s = cos_sin(th)
+        r = _plant(u, v, om, aR, aL, c, s, m, mu, J, psi, r_f)
         x, y, u, v, th, om = x + h * r[0], y + h * r[1], u + h * r[2], v + h * r[3], th + h * r[4], om + h * r[5]
         if not math.isfinite(x + y + u + v + th + om):
             return n + 1

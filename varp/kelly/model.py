@@ -36,7 +36,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
-from ..elementary import cos, sin
+from ..elementary import cos, cos_sin, sin
 from ..checks import (
     check_memory,
     check_stable_step,
@@ -308,8 +308,7 @@ def derivatives(terms, alpha: float, robot: Robot, state, fan_limits=IDEAL_FANS,
     """
     x, y, u, v, th, om = state
     gx, gy = planar_gradient(terms, x, y)
-    c = cos(th)
-    s = sin(th)
+    c, s = cos_sin(th)
     FR, FL = thrusts_from_gradient(gx, gy, c, s, alpha)
     aR, aL = fan_outputs(FR, FL, fan_limits[0], fan_limits[1], torque_first)
     return plant_rates(u, v, om, aR, aL, c, s, robot.m, robot.mu, robot.J, robot.psi, robot.r_f), FR, FL, aR, aL

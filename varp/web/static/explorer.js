@@ -112,12 +112,13 @@
     for (n = 1; n < 10; n++) { EL.SIN_TAYLOR.push((n % 2 ? -1.0 : 1.0) / factorial(2 * n + 1)); }
     for (n = 1; n < 11; n++) { EL.COS_TAYLOR.push((n % 2 ? -1.0 : 1.0) / factorial(2 * n)); }
   }());
-  var POW2 = new Float64Array(1061), POW2_AT = 540;   // POW2[POW2_AT + j] = 2^j exactly, -540 <= j <= 520,
-  (function () {                                       // for the two halves of exp's scaling (math.ldexp(1.0, j))
+  var POW2_AT = 1074, POW2 = new Float64Array(POW2_AT + 1024);   // varp.elementary.POW2: POW2[POW2_AT + j] = 2^j
+  (function () {                                                 // exactly, for -1074 <= j <= 1023
     var p = 1.0, j;
-    for (j = 0; j <= 520; j++) { POW2[POW2_AT + j] = p; p *= 2.0; }
-    for (p = 0.5, j = -1; j >= -540; j--) { POW2[POW2_AT + j] = p; p *= 0.5; }
+    for (j = 0; j <= 1023; j++) { POW2[POW2_AT + j] = p; p *= 2.0; }
+    for (p = 0.5, j = -1; j >= -POW2_AT; j--) { POW2[POW2_AT + j] = p; p *= 0.5; }
   }());
+  EL.POW2_AT = POW2_AT; EL.POW2 = POW2;
 
   function varpExp(x) {                           // varp.elementary.exp
     if (x !== x) { return x; }
@@ -126,6 +127,7 @@
     var k = Math.floor(x * EL.INV_LN2 + 0.5), T = EL.EXP_TAYLOR;
     var r = (x - k * EL.LN2_HI) - k * EL.LN2_LO, p = T[13];
     for (var n = 12; n >= 0; n--) { p = p * r + T[n]; }
+    if (k >= -1022 && k <= 1023) { return p * POW2[POW2_AT + k]; }   // 2^k a normal double
     var half = Math.floor(k / 2);
     return p * POW2[POW2_AT + half] * POW2[POW2_AT + k - half];
   }
@@ -153,6 +155,13 @@
     if (x === 0.0) { return x; }                  // +-0, its sign kept
     var q = quadrant(x);
     return q[0] === 0 ? sinR(q[1]) : q[0] === 1 ? cosR(q[1]) : q[0] === 2 ? -sinR(q[1]) : -cosR(q[1]);
+  }
+
+  function varpCosSin(x) {                        // varp.elementary.cos_sin
+    if (!(Math.abs(x) < Infinity)) { return [x - x, x - x]; }
+    if (x === 0.0) { return [1.0, x]; }
+    var q = quadrant(x), c = cosR(q[1]), s = sinR(q[1]);
+    return q[0] === 0 ? [c, s] : q[0] === 1 ? [-s, c] : q[0] === 2 ? [-c, -s] : [s, -c];
   }
 
   function varpCos(x) {                           // varp.elementary.cos
@@ -224,7 +233,7 @@
         gx += f * dx;
         gy += f * dy;
       }
-      var c = varpCos(th), s = varpSin(th);
+      var cs = varpCosSin(th), c = cs[0], s = cs[1];
       var F1 = -0.5 * gx, F2 = -0.5 * gy;                  // eqs 20-21
       var FR = 0.5 * alpha + (c - s) * F1 + (s + c) * F2;  // eq 22
       var FL = 0.5 * alpha + (c + s) * F1 + (s - c) * F2;  // eq 23
@@ -239,8 +248,9 @@
         throw new Error("kelly.compiled.trajectory: the state is not finite at step " + (n + 1));
       }
     }
-    for (n = 0; n <= steps; n++) {                         // varp.kelly.model.wrap_angle
-      var w = ((cols.theta[n] % TWO_PI) + TWO_PI) % TWO_PI;
+    for (n = 0; n <= steps; n++) {     // varp.kelly.model.wrap_angle: numpy's mod (C's fmod, plus 2 pi where
+      var w = cols.theta[n] % TWO_PI;  // it is negative, +0 for a zero), and 2 pi itself to 0
+      w = w < 0 ? w + TWO_PI : (w === 0 ? 0.0 : w);
       cols.theta[n] = w >= TWO_PI ? 0.0 : w;
     }
     return { columns: cols, scene: scene };
@@ -604,7 +614,7 @@
     },
     pyRepr: pyRepr,
     // varp.elementary's twins and constants, for the tests that pin them
-    elementary: { exp: varpExp, sin: varpSin, cos: varpCos, constants: EL }
+    elementary: { exp: varpExp, sin: varpSin, cos: varpCos, cos_sin: varpCosSin, constants: EL }
   };
 
   document.addEventListener("DOMContentLoaded", function () {
