@@ -140,18 +140,22 @@ def test_the_constants_are_what_their_names_say():
             term *= -x * x
             k += 2
     # each leading part at most the value, each last part the double nearest what is left
-    assert 0 <= ln2 - Decimal(E.LN2_HI) < Decimal(2) ** -30 and E.LN2_LO == float(ln2 - Decimal(E.LN2_HI))
+    step = ln2 / E.EXP_N
+    assert 0 <= step - Decimal(E.LN2_N_HI) < Decimal(2) ** -40 and E.LN2_N_LO == float(step - Decimal(E.LN2_N_HI))
+    for j in range(E.EXP_N):              # 2^(j/32) by another road than the module's: exp(j ln(2) / 32)
+        two = Decimal(2) ** (Decimal(j) / E.EXP_N)
+        assert E.EXP_T_HI[j] == float(two) and E.EXP_T_LO[j] == float(two - Decimal(E.EXP_T_HI[j])), j
     assert 0 <= pi / 2 - Decimal(E.PIO2_1) < Decimal(2) ** -28
     assert 0 <= pi / 2 - Decimal(E.PIO2_1) - Decimal(E.PIO2_2) < Decimal(2) ** -58
     assert E.PIO2_3 == float(pi / 2 - Decimal(E.PIO2_1) - Decimal(E.PIO2_2))
-    assert bits(E.LN2_HI) <= 32 and bits(E.PIO2_1) <= 30 and bits(E.PIO2_2) <= 30   # k times them is exact
-    assert E.INV_LN2 == float(1 / ln2) and E.TWO_OVER_PI == float(2 / pi) and E.TWO_PI == float(2 * pi)
+    assert bits(E.LN2_N_HI) <= 37 and bits(E.PIO2_1) <= 30 and bits(E.PIO2_2) <= 30   # k times them is exact
+    assert E.INV_LN2_N == float(E.EXP_N / ln2) and E.TWO_OVER_PI == float(2 / pi) and E.TWO_PI == float(2 * pi)
     assert E.EXP_OVER == math.log(sys.float_info.max) and E.EXP_UNDER == float(ln2 * -1075)
-    assert E.EXP_TAYLOR == tuple(1.0 / math.factorial(n) for n in range(14))
+    assert E.EXP_TAYLOR == tuple(1.0 / math.factorial(n) for n in range(2, 7))
     assert [round(1.0 / c) for c in E.SIN_TAYLOR] == [(-1) ** j * math.factorial(2 * j + 1) for j in range(1, 10)]
     assert [round(1.0 / c) for c in E.COS_TAYLOR] == [(-1) ** j * math.factorial(2 * j) for j in range(1, 11)]
     # the first term each polynomial leaves out: under 5e-18 (4 % of an ulp of 1) for exp, 1e-20 for sin, cos
-    assert (math.log(2) / 2 + 1e-3) ** 14 / math.factorial(14) < 5e-18
+    assert (math.log(2) / 64 + 1e-5) ** 7 / math.factorial(7) < 5e-18
     assert (math.pi / 4 + 1e-3) ** 21 / math.factorial(21) < 1e-20
     assert (math.pi / 4 + 1e-3) ** 22 / math.factorial(22) < 1e-20
 

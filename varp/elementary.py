@@ -12,13 +12,14 @@ this very source (no fast-math, so nothing is fused or reordered), Python runs t
 NUMBA_DISABLE_JIT=1 (tests/test_elementary.py compares the two), and `varp/web/static/explorer.js`
 restates it line for line (pinned bit for bit in Chromium by tests/browser/test_explorer.py).
 
-    exp(x) = 2^k e^r,   k = floor(x / ln 2 + 1/2),   r = x - k ln 2,  |r| <= ln(2)/2 + ...
-             e^r by its Taylor polynomial to r^13 (the next term is under 4.2e-18)
+    exp(x) = 2^m 2^(j/32) e^r,   k = 32 m + j = floor(32 x / ln 2 + 1/2),   r = x - k ln(2)/32,
+             |r| <= ln(2)/64 + ..., 2^(j/32) from a table of 32 (each in two doubles), e^r - 1 by
+             its Taylor polynomial to r^6 (the next term is under 4e-18 of it)
     sin, cos: x = k pi/2 + r, |r| <= pi/4 + ..., then sin r or cos r by their Taylor polynomials to
              r^19 and r^20 (the next terms are under 2e-22), signs and roles by k mod 4
 
-The reductions subtract k ln 2 and k pi/2 in parts (Cody and Waite): the leading parts have 32 and 30
-significant bits, so k times them is exact for every k the arguments give (|k| < 2^11 for exp, below
+The reductions subtract k ln(2)/32 and k pi/2 in parts (Cody and Waite): the leading parts have 37 and
+30 significant bits, so k times them is exact for every k the arguments give (|k| < 2^16 for exp, below
 2^22 for sin and cos), and so is the first subtraction (Sterbenz).
 A sin or cos argument of 2^22 or more in magnitude (some 670,000 turns) is first reduced by C's fmod
 with the double nearest 2 pi, which is exact but adds the double's own error: under |x| 4e-17 rad,
@@ -29,22 +30,36 @@ next to a multiple of pi/2, where the result is tiny and pi/2's 113 bits leave a
 
 >>> exp(0.0), cos(0.0), sin(-0.0)
 (1.0, 1.0, -0.0)
->>> (exp(1.0) - math.e) / math.ulp(math.e), (sin(1e5) - math.sin(1e5)) / math.ulp(math.sin(1e5))
-(1.0, -1.0)
+>>> exp(1.0) == math.e, (sin(1e5) - math.sin(1e5)) / math.ulp(math.sin(1e5))
+(True, -1.0)
 """
 
 from __future__ import annotations
 
 import math
+from decimal import Decimal, localcontext
 
 import numpy as np
 from numba import njit
 
-#: ln 2 in two parts: the first with 32 significant bits (k LN2_HI is exact for |k| < 2^21), the
-#: second the next 53 bits; and 1 / ln 2.
-LN2_HI = float.fromhex("0x1.62e42fee00000p-1")
-LN2_LO = float.fromhex("0x1.a39ef35793c76p-33")
-INV_LN2 = float.fromhex("0x1.71547652b82fep+0")
+#: e^x = 2^(k/EXP_N) e^r: EXP_N / ln 2, and ln(2) / EXP_N in two parts, the first with 37 significant
+#: bits (k LN2_N_HI is exact for |k| < 2^16, and exp's k stays under 34,400), the second the next 53.
+EXP_N = 32
+INV_LN2_N = float.fromhex("0x1.71547652b82fep+5")
+LN2_N_HI = float.fromhex("0x1.62e42fefa0000p-6")
+LN2_N_LO = float.fromhex("0x1.cf79abc9e3b3ap-45")
+
+
+def _powers_of_two_over_n():
+    """2^(j/EXP_N), j = 0 .. EXP_N - 1, each as the double nearest it and the double nearest what is
+    left (decimal arithmetic to 60 digits, the same on every machine)."""
+    with localcontext() as ctx:
+        ctx.prec = 60
+        values = [(Decimal(2).ln() * j / EXP_N).exp() for j in range(EXP_N)]
+        return tuple(float(v) for v in values), tuple(float(v - Decimal(float(v))) for v in values)
+
+
+EXP_T_HI, EXP_T_LO = _powers_of_two_over_n()
 #: Above EXP_OVER, e^x is beyond the largest double; below EXP_UNDER it rounds to 0.
 EXP_OVER = 709.782712893384
 EXP_UNDER = -745.1332191019412
@@ -56,9 +71,9 @@ TWO_OVER_PI = float.fromhex("0x1.45f306dc9c883p-1")
 TWO_PI = float.fromhex("0x1.921fb54442d18p+2")
 #: From this magnitude on, a sin or cos argument is first reduced by fmod(x, TWO_PI).
 REDUCE_BY_FMOD = 2.0 ** 22
-#: Taylor's coefficients 1/n!, each the double nearest (an exact factorial divided into 1.0): e^r's to
-#: n = 13, sin's odd ones from 3 to 19 and cos's even ones from 2 to 20, signed.
-EXP_TAYLOR = tuple(1.0 / math.factorial(n) for n in range(14))
+#: Taylor's coefficients 1/n!, each the double nearest (an exact factorial divided into 1.0): e^r - 1's
+#: from n = 2 to 6, sin's odd ones from 3 to 19 and cos's even ones from 2 to 20, signed.
+EXP_TAYLOR = tuple(1.0 / math.factorial(n) for n in range(2, 7))
 SIN_TAYLOR = tuple((-1.0) ** j / math.factorial(2 * j + 1) for j in range(1, 10))
 COS_TAYLOR = tuple((-1.0) ** j / math.factorial(2 * j) for j in range(1, 11))
 #: 2^j for -1074 <= j <= 1023, exactly: POW2[POW2_AT + j] (a table, not math.ldexp: a third as long an exp).
@@ -76,15 +91,19 @@ def exp(x):
         return math.inf
     if x < EXP_UNDER:
         return 0.0
-    k = math.floor(x * INV_LN2 + 0.5)
-    r = (x - k * LN2_HI) - k * LN2_LO
-    p = EXP_TAYLOR[13]
-    for n in range(12, -1, -1):
-        p = p * r + EXP_TAYLOR[n]
-    if -1022 <= k <= 1023:             # 2^k a normal double: p 2^k rounds once at most (only below 2^-1022)
-        return p * POW2[POW2_AT + k]
-    half = k // 2                      # else 2^k in two normal halves: the second product rounds once
-    return p * POW2[POW2_AT + half] * POW2[POW2_AT + k - half]
+    k = math.floor(x * INV_LN2_N + 0.5)
+    r = (x - k * LN2_N_HI) - k * LN2_N_LO
+    q = EXP_TAYLOR[4]                  # e^r - 1 = r + r^2 (1/2! + r (1/3! + ...)), |r| <= ln(2) / 64 + ...
+    for n in range(3, -1, -1):
+        q = q * r + EXP_TAYLOR[n]
+    q = r + r * r * q
+    j = k & (EXP_N - 1)
+    m = (k - j) // EXP_N               # k = 32 m + j
+    p = EXP_T_HI[j] + (EXP_T_LO[j] + EXP_T_HI[j] * q)      # 2^(j/32) e^r, in [0.98, 2.03]
+    if -1022 <= m <= 1023:             # 2^m a normal double: p 2^m rounds once at most (only below 2^-1022)
+        return p * POW2[POW2_AT + m]
+    half = m // 2                      # else 2^m in two normal halves: the second product rounds once
+    return p * POW2[POW2_AT + half] * POW2[POW2_AT + m - half]
 
 
 @njit(cache=True, nogil=True)
