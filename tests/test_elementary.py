@@ -106,14 +106,6 @@ def test_the_compiled_functions_are_the_same_source_run_by_python_bit_for_bit():
     assert np.array_equal(python.view(np.int64), compiled.view(np.int64))
 
 
-def test_cos_sin_is_cos_and_sin_bit_for_bit():
-    g = rng("cos_sin")
-    xs = np.concatenate([signed(10.0 ** g.uniform(-10, 12, 20000), g), [0.0, -0.0, math.inf, -math.inf, math.nan]])
-    pairs = np.array([E.cos_sin(float(x)) for x in xs])
-    apart = np.array([(E.cos(float(x)), E.sin(float(x))) for x in xs])
-    assert np.array_equal(pairs.view(np.int64), apart.view(np.int64))
-
-
 def test_the_powers_of_two_are_exact():
     assert all(E.POW2[E.POW2_AT + j] == math.ldexp(1.0, j) for j in range(-E.POW2_AT, 1024))
     assert E.exp(-1030.0 * math.log(2)) == math.exp(-1030.0 * math.log(2))       # the two-halves branch

@@ -93,10 +93,7 @@ def exp(x):
         return 0.0
     k = math.floor(x * INV_LN2_N + 0.5)
     r = (x - k * LN2_N_HI) - k * LN2_N_LO
-    q = EXP_TAYLOR[4]                  # e^r - 1 = r + r^2 (1/2! + r (1/3! + ...)), |r| <= ln(2) / 64 + ...
-    for n in range(3, -1, -1):
-        q = q * r + EXP_TAYLOR[n]
-    q = r + r * r * q
+    q = r + r * r * _horner(EXP_TAYLOR, r)      # e^r - 1 = r + r^2 (1/2! + r (1/3! + ...)), |r| <= ln(2)/64 + ...
     j = k & (EXP_N - 1)
     m = (k - j) // EXP_N               # k = 32 m + j
     p = EXP_T_HI[j] + (EXP_T_LO[j] + EXP_T_HI[j] * q)      # 2^(j/32) e^r, in [0.98, 2.03]
@@ -117,50 +114,35 @@ def _quadrant(x):
 
 
 @njit(cache=True, nogil=True)
+def _horner(c, z):
+    """c[0] + z (c[1] + z (c[2] + ...)), innermost first: the one polynomial loop of exp, sin and cos."""
+    p = c[len(c) - 1]
+    for j in range(len(c) - 2, -1, -1):
+        p = p * z + c[j]
+    return p
+
+
+@njit(cache=True, nogil=True)
 def _sin_r(r):
     """sin r for |r| <= pi/4 (a little more after rounding): r + r^3 (-1/3! + r^2 (1/5! - ...))."""
     r2 = r * r
-    p = SIN_TAYLOR[8]
-    for j in range(7, -1, -1):
-        p = p * r2 + SIN_TAYLOR[j]
-    return r + r * r2 * p
+    return r + r * r2 * _horner(SIN_TAYLOR, r2)
 
 
 @njit(cache=True, nogil=True)
 def _cos_r(r):
     """cos r for |r| <= pi/4 (a little more after rounding): 1 + r^2 (-1/2! + r^2 (1/4! - ...))."""
     r2 = r * r
-    p = COS_TAYLOR[9]
-    for j in range(8, -1, -1):
-        p = p * r2 + COS_TAYLOR[j]
-    return 1.0 + r2 * p
-
-
-@njit(cache=True, nogil=True)
-def sin(x):
-    """sin x in basic operations (see the module): within 2 ulp of the C library's for |x| < 2^22 (or
-    1e-27 next to a zero) and the same bits everywhere. NaN for an infinite or NaN x."""
-    if not abs(x) < math.inf:
-        return x - x
-    if x == 0.0:                       # +-0, its sign kept
-        return x
-    q, r = _quadrant(x)
-    if q == 0:
-        return _sin_r(r)
-    if q == 1:
-        return _cos_r(r)
-    if q == 2:
-        return -_sin_r(r)
-    return -_cos_r(r)
+    return 1.0 + r2 * _horner(COS_TAYLOR, r2)
 
 
 @njit(cache=True, nogil=True)
 def cos_sin(x):
-    """(cos x, sin x), the same bits as `cos` and `sin`, the argument reduced once (the robot's heading
-    in every step of eqs 5, 20-23)."""
+    """(cos x, sin x), the argument reduced once (the robot's heading in every step of eqs 5, 20-23);
+    `sin` and `cos` are its halves."""
     if not abs(x) < math.inf:
         return x - x, x - x
-    if x == 0.0:
+    if x == 0.0:                       # sin(+-0) = +-0, its sign kept
         return 1.0, x
     q, r = _quadrant(x)
     c = _cos_r(r)
@@ -175,16 +157,14 @@ def cos_sin(x):
 
 
 @njit(cache=True, nogil=True)
+def sin(x):
+    """sin x in basic operations (see the module): within 2 ulp of the C library's for |x| < 2^22 (or
+    1e-27 next to a zero) and the same bits everywhere; -0 for -0, NaN for an infinite or NaN x."""
+    return cos_sin(x)[1]
+
+
+@njit(cache=True, nogil=True)
 def cos(x):
     """cos x in basic operations (see the module): within 2 ulp of the C library's for |x| < 2^22 (or
     1e-27 next to a zero) and the same bits everywhere. NaN for an infinite or NaN x."""
-    if not abs(x) < math.inf:
-        return x - x
-    q, r = _quadrant(x)
-    if q == 0:
-        return _cos_r(r)
-    if q == 1:
-        return -_sin_r(r)
-    if q == 2:
-        return -_cos_r(r)
-    return _sin_r(r)
+    return cos_sin(x)[0]

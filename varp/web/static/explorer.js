@@ -140,9 +140,7 @@
     if (x > EL.EXP_OVER) { return Infinity; }
     if (x < EL.EXP_UNDER) { return 0.0; }
     var k = Math.floor(x * EL.INV_LN2_N + 0.5), T = EL.EXP_TAYLOR;
-    var r = (x - k * EL.LN2_N_HI) - k * EL.LN2_N_LO, q = T[4];
-    for (var n = 3; n >= 0; n--) { q = q * r + T[n]; }
-    q = r + r * r * q;
+    var r = (x - k * EL.LN2_N_HI) - k * EL.LN2_N_LO, q = r + r * r * horner(T, r);
     var j = k & (EL.EXP_N - 1), m = (k - j) / EL.EXP_N;                       // k = 32 m + j
     var p = EL.EXP_T_HI[j] + (EL.EXP_T_LO[j] + EL.EXP_T_HI[j] * q);    // 2^(j/32) e^r
     if (m >= -1022 && m <= 1023) { return p * POW2[POW2_AT + m]; }      // 2^m a normal double
@@ -156,24 +154,14 @@
     return [k & 3, ((x - k * EL.PIO2_1) - k * EL.PIO2_2) - k * EL.PIO2_3];
   }
 
-  function sinR(r) {                              // varp.elementary._sin_r
-    var r2 = r * r, S = EL.SIN_TAYLOR, p = S[8];
-    for (var j = 7; j >= 0; j--) { p = p * r2 + S[j]; }
-    return r + r * r2 * p;
+  function horner(c, z) {                         // varp.elementary._horner
+    var p = c[c.length - 1];
+    for (var j = c.length - 2; j >= 0; j--) { p = p * z + c[j]; }
+    return p;
   }
 
-  function cosR(r) {                              // varp.elementary._cos_r
-    var r2 = r * r, C = EL.COS_TAYLOR, p = C[9];
-    for (var j = 8; j >= 0; j--) { p = p * r2 + C[j]; }
-    return 1.0 + r2 * p;
-  }
-
-  function varpSin(x) {                           // varp.elementary.sin
-    if (!(Math.abs(x) < Infinity)) { return x - x; }
-    if (x === 0.0) { return x; }                  // +-0, its sign kept
-    var q = quadrant(x);
-    return q[0] === 0 ? sinR(q[1]) : q[0] === 1 ? cosR(q[1]) : q[0] === 2 ? -sinR(q[1]) : -cosR(q[1]);
-  }
+  function sinR(r) { var r2 = r * r; return r + r * r2 * horner(EL.SIN_TAYLOR, r2); }    // varp.elementary._sin_r
+  function cosR(r) { var r2 = r * r; return 1.0 + r2 * horner(EL.COS_TAYLOR, r2); }      // varp.elementary._cos_r
 
   function varpCosSin(x) {                        // varp.elementary.cos_sin
     if (!(Math.abs(x) < Infinity)) { return [x - x, x - x]; }
@@ -182,11 +170,8 @@
     return q[0] === 0 ? [c, s] : q[0] === 1 ? [-s, c] : q[0] === 2 ? [-c, -s] : [s, -c];
   }
 
-  function varpCos(x) {                           // varp.elementary.cos
-    if (!(Math.abs(x) < Infinity)) { return x - x; }
-    var q = quadrant(x);
-    return q[0] === 0 ? cosR(q[1]) : q[0] === 1 ? -sinR(q[1]) : q[0] === 2 ? -cosR(q[1]) : sinR(q[1]);
-  }
+  function varpSin(x) { return varpCosSin(x)[1]; }    // varp.elementary.sin
+  function varpCos(x) { return varpCosSin(x)[0]; }    // varp.elementary.cos
 
   // ---------------------------------------------------------------- the potential (eqs 4, 7, 42)
   function coefficients(C_a, l_a, C_r, l_r) {   // varp.potentials.slope_columns: (k_a, l_a, k_r, l_r)
