@@ -55,7 +55,8 @@ def _powers_of_two_over_n():
     left (decimal arithmetic to 60 digits, the same on every machine)."""
     with localcontext() as ctx:
         ctx.prec = 60
-        values = [(Decimal(2).ln() * j / EXP_N).exp() for j in range(EXP_N)]
+        ln2 = Decimal(2).ln()
+        values = [(ln2 * j / EXP_N).exp() for j in range(EXP_N)]
         return tuple(float(v) for v in values), tuple(float(v - Decimal(float(v))) for v in values)
 
 

@@ -31,7 +31,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from ..elementary import cos, sin
+from ..elementary import cos_sin
 from ..checks import check_memory, finite_real, non_finite_state, positive
 from ..potentials import Source, check_sources, planar_gradient, planar_terms, slope_columns
 from . import compiled
@@ -202,7 +202,7 @@ def simulate(sources, starts, theta0, alpha: float, t_final: float, h: float = 0
                                                if j != i), x, y)
                 gx += px
                 gy += py
-            cs, sn = cos(th), sin(th)
+            cs, sn = cos_sin(th)
             FR, FL = thrusts_from_gradient(gx, gy, cs, sn, alpha)                      # eqs 20-23
             aR, aL = fan_outputs(FR, FL, lo, hi, torque_first)                          # the fans
             rates.append(plant_rates(u, v, om, aR, aL, cs, sn, robot.m, robot.mu, robot.J,

@@ -36,7 +36,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
-from ..elementary import cos, cos_sin, sin
+from ..elementary import cos_sin
 from ..checks import (
     check_memory,
     check_stable_step,
@@ -278,7 +278,7 @@ def fan_thrusts(sources, x: float, y: float, theta: float, alpha: float) -> tupl
     theta = finite_real("theta", theta)
     alpha = positive("alpha", alpha)
     gx, gy = planar_gradient(planar_terms(sources), x, y)
-    return thrusts_from_gradient(gx, gy, cos(theta), sin(theta), alpha)
+    return thrusts_from_gradient(gx, gy, *cos_sin(theta), alpha)
 
 
 def fan_outputs(FR, FL, F_min, F_max, torque_first):

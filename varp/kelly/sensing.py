@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ..elementary import cos, sin
+from ..elementary import cos_sin
 from ..checks import finite_real, nonnegative, non_finite_state, positive, whole_number
 from ..potentials import check_sources, planar_gradient, planar_terms
 from . import model
@@ -132,13 +132,13 @@ def simulate(sources, start, theta0: float, alpha: float, t_final: float, h: flo
             x_, y_, _, _, th_, _ = seen[0]
             e = noise[n // P]
             gx, gy = planar_gradient(terms, x_ + e[0], y_ + e[1])
-            FR, FL = model.thrusts_from_gradient(gx, gy, cos(th_ + e[2]), sin(th_ + e[2]), alpha)
+            FR, FL = model.thrusts_from_gradient(gx, gy, *cos_sin(th_ + e[2]), alpha)
             aR, aL = model.fan_outputs(FR, FL, lo, hi, torque_first)
         x, y, u, v, th, om = state
         out[n, 1:] = (x, y, u, v, th, om, FR, FL, aR, aL)
         if n == steps:
             break
-        rate = model.plant_rates(u, v, om, aR, aL, cos(th), sin(th), robot.m, robot.mu, robot.J,
+        rate = model.plant_rates(u, v, om, aR, aL, *cos_sin(th), robot.m, robot.mu, robot.J,
                                  robot.psi, robot.r_f)                                    # eq 5
         state = tuple(s + h * r for s, r in zip(state, rate))                            # eqs 29-32
         if not math.isfinite(sum(state)):
